@@ -1,0 +1,133 @@
+cmake_minimum_required(VERSION 3.25)
+project(lfd VERSION 1.0.0 LANGUAGES C CXX)
+
+# Keep in step with LFD_VERSION_* in include/lfd/lfd.h (a test checks).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LFD_BUILD_TESTS "Build the GoogleTest suites and ABI tests" ON)
+option(LFD_BUILD_BENCH "Build the benchmarks" ON)
+option(LFD_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(LFD_BUILD_ADAPTERS "Build the MuJoCo and Bullet adapters when found" ON)
+option(LFD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LFD_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(FlatBuffers REQUIRED CONFIG)
+find_program(LFD_FLATC flatc REQUIRED)
+
+set(LFD_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # Eigen 3.4 trips these on GCC 12 in release builds.
+  list(APPEND LFD_WARNINGS -Wno-maybe-uninitialized -Wno-array-bounds -Wno-stringop-overflow)
+endif()
+
+if(LFD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(LFD_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+# ---- Schemas: generated at build time with the system flatc, never committed.
+set(LFD_GEN_DIR ${CMAKE_BINARY_DIR}/generated)
+set(LFD_SCHEMA_HEADERS)
+foreach(schema dataset policy checkpoint)
+  set(out ${LFD_GEN_DIR}/schemas/${schema}_generated.h)
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${LFD_FLATC} --cpp --scoped-enums -o ${LFD_GEN_DIR}/schemas
+            -I ${CMAKE_SOURCE_DIR}/schemas ${CMAKE_SOURCE_DIR}/schemas/${schema}.fbs
+    DEPENDS ${CMAKE_SOURCE_DIR}/schemas/${schema}.fbs
+    COMMENT "flatc ${schema}.fbs")
+  list(APPEND LFD_SCHEMA_HEADERS ${out})
+endforeach()
+add_custom_target(lfd_schemas DEPENDS ${LFD_SCHEMA_HEADERS})
+
+# ---- The core, one static library per folder of sdk/, linked along the
+# dependency direction of docs/ARCHITECTURE.md (a folder may use only those
+# below it). All are position-independent and hidden; liblfd.so exports only
+# the C ABI.
+function(lfd_area name)
+  cmake_parse_arguments(A "" "" "DIRS;DEPS" ${ARGN})
+  set(srcs)
+  foreach(d ${A_DIRS})
+    file(GLOB s CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${d}/*.cc)
+    list(APPEND srcs ${s})
+  endforeach()
+  if(NOT srcs)
+    set(srcs ${CMAKE_SOURCE_DIR}/sdk/core/empty_area.cc)
+  endif()
+  add_library(${name} STATIC ${srcs})
+  add_dependencies(${name} lfd_schemas)
+  target_include_directories(${name} PUBLIC
+    ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/sdk ${LFD_GEN_DIR})
+  target_link_libraries(${name} PUBLIC ${A_DEPS})
+  target_compile_definitions(${name} PUBLIC LFD_BUILDING_LIBRARY
+    $<$<NOT:$<CONFIG:Debug>>:EIGEN_NO_DEBUG>)
+  target_compile_options(${name} PRIVATE ${LFD_WARNINGS})
+  set_target_properties(${name} PROPERTIES
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+endfunction()
+
+find_package(Threads REQUIRED)
+lfd_area(lfd_core DIRS sdk/core DEPS Eigen3::Eigen Threads::Threads)
+lfd_area(lfd_nn DIRS sdk/nn DEPS lfd_core)
+lfd_area(lfd_data DIRS sdk/data DEPS lfd_nn)
+lfd_area(lfd_env DIRS sdk/env DEPS lfd_core ${CMAKE_DL_LIBS})
+lfd_area(lfd_policy DIRS sdk/policy DEPS lfd_data)
+lfd_area(lfd_rl DIRS sdk/rl DEPS lfd_policy lfd_env)
+lfd_area(lfd_eval DIRS sdk/eval DEPS lfd_policy lfd_env)
+lfd_area(lfd_learners DIRS sdk/learners sdk/learners/bc DEPS lfd_rl lfd_eval)
+
+# ---- liblfd.so: the C ABI.
+file(GLOB LFD_CAPI_SOURCES CONFIGURE_DEPENDS sdk/capi/*.cc)
+add_library(lfd SHARED ${LFD_CAPI_SOURCES})
+target_include_directories(lfd
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_SOURCE_DIR}/sdk ${LFD_GEN_DIR})
+target_link_libraries(lfd PRIVATE lfd_learners)
+target_compile_options(lfd PRIVATE ${LFD_WARNINGS})
+set_target_properties(lfd PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
+  LINK_DEPENDS ${CMAKE_SOURCE_DIR}/sdk/capi/liblfd.map)
+add_dependencies(lfd lfd_schemas)
+target_link_options(lfd PRIVATE
+  -Wl,--version-script=${CMAKE_SOURCE_DIR}/sdk/capi/liblfd.map -Wl,--no-undefined
+  -Wl,-z,defs)
+
+# ---- The lfd command-line tool: a host like any other (public header only).
+file(GLOB LFD_CLI_SOURCES CONFIGURE_DEPENDS sdk/cli/*.cc)
+add_executable(lfd_cli ${LFD_CLI_SOURCES})
+set_target_properties(lfd_cli PROPERTIES OUTPUT_NAME lfd
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+  BUILD_RPATH "${CMAKE_BINARY_DIR}/lib" INSTALL_RPATH "$ORIGIN/../lib")
+target_link_libraries(lfd_cli PRIVATE lfd)
+target_compile_options(lfd_cli PRIVATE ${LFD_WARNINGS})
+
+if(LFD_BUILD_ADAPTERS AND EXISTS ${CMAKE_SOURCE_DIR}/adapters/CMakeLists.txt)
+  add_subdirectory(adapters)
+endif()
+add_subdirectory(samples)
+if(LFD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LFD_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+include(GNUInstallDirs)
+install(TARGETS lfd lfd_cli)
+install(DIRECTORY include/lfd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

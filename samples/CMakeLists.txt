@@ -1,0 +1,19 @@
+# Sample hosts are built here and run by tests/abi (see tests/abi/CMakeLists.txt).
+file(GLOB LFD_SAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+foreach(src ${LFD_SAMPLES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(sample_${name} ${src})
+  set_target_properties(sample_${name} PROPERTIES OUTPUT_NAME ${name}
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+    BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
+  target_compile_options(sample_${name} PRIVATE -Wall -Wextra -Werror -pedantic)
+  set_property(TARGET sample_${name} PROPERTY C_STANDARD 99)
+  if(name STREQUAL "dlopen_host")
+    # Resolves only lfd_get_api at run time: header only, no link to liblfd.
+    target_include_directories(sample_${name} PRIVATE ${CMAKE_SOURCE_DIR}/include)
+    target_link_libraries(sample_${name} PRIVATE ${CMAKE_DL_LIBS})
+    add_dependencies(sample_${name} lfd)
+  else()
+    target_link_libraries(sample_${name} PRIVATE lfd m)
+  endif()
+endforeach()

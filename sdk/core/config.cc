@@ -1,0 +1,226 @@
+#include "core/config.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+#include "core/error.h"
+
+namespace lfd {
+
+bool valid_config_key(const std::string& key) {
+  if (key.empty() || key.size() > 64) return false;
+  for (char c : key)
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.'))
+      return false;
+  return true;
+}
+
+void parse_config_text(const std::string& text, Config& cfg) {
+  Config out = cfg;
+  size_t i = 0;
+  while (i <= text.size()) {
+    size_t j = text.find_first_of(";&\n", i);
+    if (j == std::string::npos) j = text.size();
+    std::string pair = text.substr(i, j - i);
+    while (!pair.empty() && (pair.back() == ' ' || pair.back() == '\r')) pair.pop_back();
+    size_t k = 0;
+    while (k < pair.size() && pair[k] == ' ') ++k;
+    pair = pair.substr(k);
+    if (!pair.empty()) {
+      const size_t eq = pair.find('=');
+      if (eq == std::string::npos)
+        fail(LFD_E_INVALID_ARGUMENT, "config pair '%s' has no '='; expected key=value",
+             pair.c_str());
+      const std::string key = pair.substr(0, eq), value = pair.substr(eq + 1);
+      if (!valid_config_key(key))
+        fail(LFD_E_INVALID_ARGUMENT,
+             "config key '%s' is not valid; keys are 1..64 characters of [a-z0-9_.]",
+             key.c_str());
+      out[key] = value;
+    }
+    i = j + 1;
+  }
+  cfg.swap(out);
+}
+
+std::string config_to_text(const Config& cfg) {
+  std::string s;
+  for (const auto& kv : cfg) {
+    if (!s.empty()) s += ';';
+    s += kv.first + "=" + kv.second;
+  }
+  return s;
+}
+
+ConfigReader::ConfigReader(const Config& cfg, std::string owner)
+    : cfg_(cfg), owner_(std::move(owner)) {}
+
+static bool parse_double(const std::string& s, double* out) {
+  if (s.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (errno != 0 || end != s.c_str() + s.size() || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+static bool parse_int(const std::string& s, int64_t* out) {
+  if (s.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(s.c_str(), &end, 10);
+  if (errno != 0 || end != s.c_str() + s.size()) {
+    // Accept integral values written in floating-point form ("1e6").
+    double d;
+    if (!parse_double(s, &d) || d != std::floor(d) || std::fabs(d) > 9.0e18) return false;
+    *out = static_cast<int64_t>(d);
+    return true;
+  }
+  *out = v;
+  return true;
+}
+
+double ConfigReader::get_double(const std::string& key, double def, double lo, double hi) {
+  known_.insert(key);
+  double v = def;
+  auto it = cfg_.find(key);
+  if (it != cfg_.end()) {
+    if (!parse_double(it->second, &v))
+      fail(LFD_E_CONFIG, "%s: '%s' = '%s' is not a number", owner_.c_str(), key.c_str(),
+           it->second.c_str());
+    if (v < lo || v > hi)
+      fail(LFD_E_CONFIG, "%s: '%s' = %g is outside [%g, %g]", owner_.c_str(), key.c_str(),
+           v, lo, hi);
+  }
+  resolved_[key] = strformat("%.17g", v);
+  return v;
+}
+
+int64_t ConfigReader::get_int(const std::string& key, int64_t def, int64_t lo, int64_t hi) {
+  known_.insert(key);
+  int64_t v = def;
+  auto it = cfg_.find(key);
+  if (it != cfg_.end()) {
+    if (!parse_int(it->second, &v))
+      fail(LFD_E_CONFIG, "%s: '%s' = '%s' is not an integer", owner_.c_str(), key.c_str(),
+           it->second.c_str());
+    if (v < lo || v > hi)
+      fail(LFD_E_CONFIG, "%s: '%s' = %lld is outside [%lld, %lld]", owner_.c_str(),
+           key.c_str(), static_cast<long long>(v), static_cast<long long>(lo),
+           static_cast<long long>(hi));
+  }
+  resolved_[key] = std::to_string(v);
+  return v;
+}
+
+bool ConfigReader::get_bool(const std::string& key, bool def) {
+  known_.insert(key);
+  bool v = def;
+  auto it = cfg_.find(key);
+  if (it != cfg_.end()) {
+    const std::string& s = it->second;
+    if (s == "1" || s == "true" || s == "yes" || s == "on")
+      v = true;
+    else if (s == "0" || s == "false" || s == "no" || s == "off")
+      v = false;
+    else
+      fail(LFD_E_CONFIG, "%s: '%s' = '%s' is not a boolean (true/false/1/0)",
+           owner_.c_str(), key.c_str(), s.c_str());
+  }
+  resolved_[key] = v ? "true" : "false";
+  return v;
+}
+
+std::string ConfigReader::get_string(const std::string& key, const std::string& def) {
+  known_.insert(key);
+  auto it = cfg_.find(key);
+  std::string v = it != cfg_.end() ? it->second : def;
+  resolved_[key] = v;
+  return v;
+}
+
+std::string ConfigReader::get_choice(const std::string& key, const std::string& def,
+                                     const std::vector<std::string>& choices) {
+  std::string v = get_string(key, def);
+  for (const auto& c : choices)
+    if (c == v) return v;
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  fail(LFD_E_CONFIG, "%s: '%s' = '%s' is not one of: %s", owner_.c_str(), key.c_str(),
+       v.c_str(), list.c_str());
+}
+
+static std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> parts;
+  size_t i = 0;
+  while (i <= s.size()) {
+    size_t j = s.find(',', i);
+    if (j == std::string::npos) j = s.size();
+    parts.push_back(s.substr(i, j - i));
+    i = j + 1;
+  }
+  return parts;
+}
+
+std::vector<int64_t> ConfigReader::get_int_list(const std::string& key,
+                                                const std::vector<int64_t>& def,
+                                                int64_t lo, int64_t hi) {
+  known_.insert(key);
+  std::vector<int64_t> v = def;
+  auto it = cfg_.find(key);
+  if (it != cfg_.end()) {
+    v.clear();
+    if (!it->second.empty() && it->second != "none") {
+      for (const auto& p : split_commas(it->second)) {
+        int64_t x;
+        if (!parse_int(p, &x) || x < lo || x > hi)
+          fail(LFD_E_CONFIG,
+               "%s: '%s' = '%s' must be a comma-separated list of integers in [%lld, %lld]",
+               owner_.c_str(), key.c_str(), it->second.c_str(), static_cast<long long>(lo),
+               static_cast<long long>(hi));
+        v.push_back(x);
+      }
+    }
+  }
+  std::string text;
+  for (auto x : v) text += (text.empty() ? "" : ",") + std::to_string(x);
+  resolved_[key] = text;
+  return v;
+}
+
+std::vector<double> ConfigReader::get_double_list(const std::string& key,
+                                                  const std::vector<double>& def) {
+  known_.insert(key);
+  std::vector<double> v = def;
+  auto it = cfg_.find(key);
+  if (it != cfg_.end()) {
+    v.clear();
+    if (!it->second.empty()) {
+      for (const auto& p : split_commas(it->second)) {
+        double x;
+        if (!parse_double(p, &x))
+          fail(LFD_E_CONFIG, "%s: '%s' = '%s' must be a comma-separated list of numbers",
+               owner_.c_str(), key.c_str(), it->second.c_str());
+        v.push_back(x);
+      }
+    }
+  }
+  std::string text;
+  for (auto x : v) text += (text.empty() ? "" : ",") + strformat("%.17g", x);
+  resolved_[key] = text;
+  return v;
+}
+
+void ConfigReader::finish() const {
+  for (const auto& kv : cfg_) {
+    if (known_.count(kv.first)) continue;
+    std::string list;
+    for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;
+    fail(LFD_E_CONFIG, "%s: unknown config key '%s'; valid keys: %s", owner_.c_str(),
+         kv.first.c_str(), list.c_str());
+  }
+}
+
+}  // namespace lfd

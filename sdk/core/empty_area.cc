@@ -1,0 +1,1 @@
+// Placeholder source for an sdk/ folder that has no code yet.

@@ -1,0 +1,74 @@
+#include "core/normalizer.h"
+
+#include <cmath>
+
+namespace lfd {
+
+RunningNormalizer::RunningNormalizer(uint32_t dim, double clip, double eps)
+    : clip_(clip), eps_(eps), mean_(dim, 0.0), m2_(dim, 0.0) {
+  refresh();
+}
+
+void RunningNormalizer::update(const float* rows, uint64_t n) {
+  if (n == 0) return;
+  const uint32_t d = dim();
+  // Batch statistics, then Chan's parallel combination.
+  std::vector<double> bmean(d, 0.0), bm2(d, 0.0);
+  for (uint64_t r = 0; r < n; ++r)
+    for (uint32_t i = 0; i < d; ++i) bmean[i] += rows[r * d + i];
+  for (uint32_t i = 0; i < d; ++i) bmean[i] /= static_cast<double>(n);
+  for (uint64_t r = 0; r < n; ++r)
+    for (uint32_t i = 0; i < d; ++i) {
+      const double dx = rows[r * d + i] - bmean[i];
+      bm2[i] += dx * dx;
+    }
+  const double na = count_, nb = static_cast<double>(n), nt = na + nb;
+  for (uint32_t i = 0; i < d; ++i) {
+    const double delta = bmean[i] - mean_[i];
+    mean_[i] += delta * nb / nt;
+    m2_[i] += bm2[i] + delta * delta * na * nb / nt;
+  }
+  count_ = nt;
+  refresh();
+}
+
+std::vector<double> RunningNormalizer::variance() const {
+  std::vector<double> v(mean_.size(), 1.0);
+  if (count_ > 1.0)
+    for (size_t i = 0; i < v.size(); ++i) v[i] = m2_[i] / count_;
+  return v;
+}
+
+void RunningNormalizer::refresh() {
+  const auto var = variance();
+  shift_.resize(mean_.size());
+  scale_.resize(mean_.size());
+  for (size_t i = 0; i < mean_.size(); ++i) {
+    shift_[i] = static_cast<float>(mean_[i]);
+    scale_[i] = static_cast<float>(1.0 / std::sqrt(var[i] + eps_));
+  }
+}
+
+void RunningNormalizer::apply(const float* in, float* out) const {
+  const float c = static_cast<float>(clip_);
+  for (size_t i = 0; i < shift_.size(); ++i) {
+    float v = (in[i] - shift_[i]) * scale_[i];
+    out[i] = v < -c ? -c : (v > c ? c : v);
+  }
+}
+
+void RunningNormalizer::set(const std::vector<double>& mean, const std::vector<double>& var,
+                            double count, double clip, double eps) {
+  mean_ = mean;
+  count_ = count;
+  clip_ = clip;
+  eps_ = eps;
+  m2_.assign(mean.size(), 0.0);
+  // Store var so that variance() returns it exactly for count > 1.
+  const double c = count > 1.0 ? count : 2.0;
+  if (count <= 1.0) count_ = 2.0;
+  for (size_t i = 0; i < mean.size(); ++i) m2_[i] = var[i] * c;
+  refresh();
+}
+
+}  // namespace lfd

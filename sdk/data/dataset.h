@@ -1,0 +1,82 @@
+// In-memory demonstrations: episodes of observations (T+1 rows), actions,
+// rewards, end flags, quality level and source.
+#ifndef LFD_SDK_DATA_DATASET_H_
+#define LFD_SDK_DATA_DATASET_H_
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/space.h"
+
+namespace lfd {
+
+struct Episode {
+  int32_t quality_level = -1;   // 0 best, larger worse, -1 unknown
+  std::vector<float> obs;       // (steps + 1) * obs_dim, row per time step
+  std::vector<float> act;       // steps * act_dim
+  std::vector<float> rew;       // steps
+  uint32_t end_flags = 0;       // LFD_END_*
+  std::string source;           // how it was made ("expert noise=0.3", ...)
+
+  uint32_t steps() const { return static_cast<uint32_t>(rew.size()); }
+  bool success() const { return (end_flags & LFD_END_SUCCESS) != 0; }
+  double episode_return() const;  // sum of rew, in double
+};
+
+struct LevelStats {
+  int32_t level = -1;
+  uint64_t episodes = 0, steps = 0;
+  double mean_return = 0, std_return = 0, success_rate = 0, mean_length = 0;
+};
+
+class Dataset {
+ public:
+  Dataset() = default;
+  Dataset(uint32_t obs_dim, ActionSpace act_space);
+
+  uint32_t obs_dim() const { return obs_dim_; }
+  const ActionSpace& action_space() const { return act_space_; }
+  uint32_t act_dim() const { return act_space_.dim; }
+
+  std::vector<ObsField>& fields() { return fields_; }
+  const std::vector<ObsField>& fields() const { return fields_; }
+  std::map<std::string, std::string>& metadata() { return metadata_; }
+  const std::map<std::string, std::string>& metadata() const { return metadata_; }
+
+  const std::vector<Episode>& episodes() const { return episodes_; }
+  // Appends a complete episode after checking it (dims, finiteness,
+  // discrete indices); throws lfd::Error and leaves the dataset unchanged.
+  void add_episode(Episode ep);
+  uint64_t total_steps() const;
+
+  // Recording protocol used by the C API (one open episode at a time).
+  bool has_open_episode() const { return open_; }
+  void begin_episode(int32_t quality_level);
+  void add_step(const float* obs, const float* act, float reward);
+  void end_episode(const float* final_obs, uint32_t end_flags);
+  void discard_episode();
+
+  // Per-level statistics, levels ascending (-1 first).
+  std::vector<LevelStats> level_stats() const;
+  // Sorted distinct levels.
+  std::vector<int32_t> levels() const;
+
+  // Checks the whole dataset's meaning (used after loading); throws
+  // LFD_E_FORMAT describing the first problem.
+  void validate() const;
+
+ private:
+  uint32_t obs_dim_ = 0;
+  ActionSpace act_space_;
+  std::vector<ObsField> fields_;
+  std::map<std::string, std::string> metadata_;
+  std::vector<Episode> episodes_;
+  bool open_ = false;
+  Episode current_;
+};
+
+}  // namespace lfd
+
+#endif  // LFD_SDK_DATA_DATASET_H_

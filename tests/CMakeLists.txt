@@ -1,0 +1,45 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(LFD_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# Unit tests of the C++ core: one binary per sdk/ folder, tests/unit/<area>/
+# mirroring sdk/<area>/ file for file, linked against that area only.
+foreach(area core nn data env policy rl eval learners)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/*_test.cc)
+  if(srcs)
+    add_executable(lfd_${area}_tests ${srcs})
+    target_link_libraries(lfd_${area}_tests PRIVATE lfd_${area} GTest::gtest_main)
+    target_include_directories(lfd_${area}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(lfd_${area}_tests PRIVATE
+      LFD_TEST_DATA_DIR="${LFD_TEST_DATA_DIR}")
+    target_compile_options(lfd_${area}_tests PRIVATE ${LFD_WARNINGS})
+    gtest_discover_tests(lfd_${area}_tests DISCOVERY_TIMEOUT 120
+                         PROPERTIES LABELS "unit;${area}")
+  endif()
+endforeach()
+
+# Tests through the public C ABI only (liblfd.so): bad input, files, end to end.
+file(GLOB_RECURSE LFD_CAPI_TEST_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/capi/*_test.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/files/*_test.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cc)
+if(LFD_CAPI_TEST_SOURCES)
+  add_executable(lfd_capi_tests ${LFD_CAPI_TEST_SOURCES})
+  target_link_libraries(lfd_capi_tests PRIVATE lfd GTest::gtest_main Threads::Threads)
+  target_include_directories(lfd_capi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(lfd_capi_tests PRIVATE
+    LFD_TEST_DATA_DIR="${LFD_TEST_DATA_DIR}"
+    LFD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+    LFD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  target_compile_options(lfd_capi_tests PRIVATE ${LFD_WARNINGS})
+  set_target_properties(lfd_capi_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
+  gtest_discover_tests(lfd_capi_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS capi)
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/abi/CMakeLists.txt)
+  add_subdirectory(abi)
+endif()
+if(LFD_BUILD_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()
