@@ -50,6 +50,12 @@ class Dataset {
   // discrete indices); throws lfd::Error and leaves the dataset unchanged.
   void add_episode(Episode ep);
   uint64_t total_steps() const;
+  // Appends every complete episode of `other` (same kind, dim and n; fields
+  // and metadata of this dataset kept). LFD_E_DIMENSION when the spaces
+  // differ, LFD_E_STATE when this dataset has an open episode; unchanged on
+  // error. The rvalue form moves the episodes out of `other`.
+  void append(const Dataset& other);
+  void append(Dataset&& other);
 
   // Recording protocol used by the C API (one open episode at a time).
   bool has_open_episode() const { return open_; }
@@ -57,6 +63,8 @@ class Dataset {
   void add_step(const float* obs, const float* act, float reward);
   void end_episode(const float* final_obs, uint32_t end_flags);
   void discard_episode();
+  // Source tag of the open episode (e.g. "expert noise=0.3").
+  void set_open_episode_source(std::string source) { current_.source = std::move(source); }
 
   // Per-level statistics, levels ascending (-1 first).
   std::vector<LevelStats> level_stats() const;

@@ -1,0 +1,74 @@
+// lfd_config_* and the log callback.
+#include "capi/boundary.h"
+#include "core/config.h"
+
+using namespace lfd;
+using namespace lfd::capi;
+
+namespace lfd::capi {
+lfd_status set_log_callback(lfd_log_fn fn, int32_t max_level, void* user) noexcept;
+const char* last_error() noexcept;
+}  // namespace lfd::capi
+
+extern "C" {
+
+LFD_API const char* lfd_last_error(void) { return lfd::capi::last_error(); }
+
+LFD_API lfd_status lfd_set_log_callback(lfd_log_fn fn, int32_t max_level, void* user) {
+  return guard("lfd_set_log_callback", [&] {
+    if (max_level < LFD_LOG_ERROR || max_level > LFD_LOG_DEBUG)
+      fail(LFD_E_INVALID_ARGUMENT, "max_level is %d; expected LFD_LOG_ERROR..LFD_LOG_DEBUG (0..3)",
+           max_level);
+    lfd::capi::set_log_callback(fn, max_level, user);
+  });
+}
+
+LFD_API lfd_status lfd_config_create(lfd_config** out) {
+  return guard("lfd_config_create", [&] {
+    require_arg(out, "out");
+    auto* c = new Config();
+    *out = reinterpret_cast<lfd_config*>(register_typed(Kind::kConfig, c));
+  });
+}
+
+LFD_API lfd_status lfd_config_set(lfd_config* cfg, const char* key, const char* value) {
+  return guard("lfd_config_set", [&] {
+    auto h = lookup<Config>(cfg, Kind::kConfig, Access::kExclusive, "cfg");
+    require_arg(key, "key");
+    require_arg(value, "value");
+    if (!valid_config_key(key))
+      fail(LFD_E_INVALID_ARGUMENT,
+           "key '%s' is not valid; keys are 1..64 characters of [a-z0-9_.]", key);
+    if (std::strlen(value) > 4096)
+      fail(LFD_E_INVALID_ARGUMENT, "value of '%s' has %zu bytes; the limit is 4096", key,
+           std::strlen(value));
+    (*h)[key] = value;
+  });
+}
+
+LFD_API lfd_status lfd_config_get(const lfd_config* cfg, const char* key, char* buf,
+                                  size_t capacity, size_t* length_out) {
+  return guard("lfd_config_get", [&] {
+    auto h = lookup<Config>(cfg, Kind::kConfig, Access::kShared, "cfg");
+    require_arg(key, "key");
+    auto it = h->find(key);
+    if (it == h->end()) fail(LFD_E_NOT_FOUND, "key '%s' is not set", key);
+    copy_string_out(it->second, buf, capacity, length_out);
+  });
+}
+
+LFD_API lfd_status lfd_config_parse(lfd_config* cfg, const char* text) {
+  return guard("lfd_config_parse", [&] {
+    auto h = lookup<Config>(cfg, Kind::kConfig, Access::kExclusive, "cfg");
+    require_arg(text, "text");
+    parse_config_text(text, *h);
+  });
+}
+
+LFD_API lfd_status lfd_config_destroy(lfd_config* cfg) {
+  return guard("lfd_config_destroy", [&] {
+    destroy(reinterpret_cast<uintptr_t>(cfg), Kind::kConfig, "cfg");
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,268 @@
+// lfd_dataset_*.
+#include <cmath>
+
+#include "capi/objects.h"
+#include "data/dataset_io.h"
+
+using namespace lfd;
+using namespace lfd::capi;
+
+namespace lfd::capi {
+Config config_of(const lfd_config* cfg) {
+  if (!cfg) return Config();
+  auto h = lookup<Config>(cfg, Kind::kConfig, Access::kShared, "cfg");
+  return *h;
+}
+}  // namespace lfd::capi
+
+namespace {
+
+constexpr uint32_t kMaxDim = 65536;
+
+Handle<Dataset> dataset_rw(lfd_dataset* ds) {
+  return lookup<Dataset>(ds, Kind::kDataset, Access::kExclusive, "ds");
+}
+Handle<Dataset> dataset_ro(const lfd_dataset* ds, const char* arg = "ds") {
+  return lookup<Dataset>(ds, Kind::kDataset, Access::kShared, arg);
+}
+
+lfd_dataset* wrap(Dataset* d) {
+  return reinterpret_cast<lfd_dataset*>(register_typed(Kind::kDataset, d));
+}
+
+}  // namespace
+
+extern "C" {
+
+LFD_API lfd_status lfd_dataset_create(uint32_t obs_dim, uint32_t act_dim, lfd_dataset** out) {
+  return guard("lfd_dataset_create", [&] {
+    require_arg(out, "out");
+    if (obs_dim == 0 || obs_dim > kMaxDim)
+      fail(LFD_E_INVALID_ARGUMENT, "obs_dim is %u; expected 1..%u", obs_dim, kMaxDim);
+    if (act_dim == 0 || act_dim > kMaxDim)
+      fail(LFD_E_INVALID_ARGUMENT, "act_dim is %u; expected 1..%u", act_dim, kMaxDim);
+    std::unique_ptr<Dataset> d(new Dataset(obs_dim, ActionSpace::box(act_dim)));
+    *out = wrap(d.get());
+    d.release();
+  });
+}
+
+LFD_API lfd_status lfd_dataset_create_discrete(uint32_t obs_dim, uint32_t n_actions,
+                                               lfd_dataset** out) {
+  return guard("lfd_dataset_create_discrete", [&] {
+    require_arg(out, "out");
+    if (obs_dim == 0 || obs_dim > kMaxDim)
+      fail(LFD_E_INVALID_ARGUMENT, "obs_dim is %u; expected 1..%u", obs_dim, kMaxDim);
+    if (n_actions < 2 || n_actions > kMaxDim)
+      fail(LFD_E_INVALID_ARGUMENT, "n_actions is %u; expected 2..%u", n_actions, kMaxDim);
+    std::unique_ptr<Dataset> d(new Dataset(obs_dim, ActionSpace::discrete(n_actions)));
+    *out = wrap(d.get());
+    d.release();
+  });
+}
+
+LFD_API lfd_status lfd_dataset_set_field(lfd_dataset* ds, const char* name, uint32_t offset,
+                                         uint32_t size) {
+  return guard("lfd_dataset_set_field", [&] {
+    auto h = dataset_rw(ds);
+    require_arg(name, "name");
+    std::vector<ObsField> fields = h->fields();
+    fields.push_back(ObsField{name, offset, size});
+    validate_fields(fields, h->obs_dim());
+    h->fields() = std::move(fields);
+  });
+}
+
+LFD_API lfd_status lfd_dataset_set_metadata(lfd_dataset* ds, const char* key, const char* value) {
+  return guard("lfd_dataset_set_metadata", [&] {
+    auto h = dataset_rw(ds);
+    require_arg(key, "key");
+    require_arg(value, "value");
+    if (!*key || std::strlen(key) > 256)
+      fail(LFD_E_INVALID_ARGUMENT, "metadata key must have 1..256 bytes");
+    if (std::strlen(value) > (1u << 20))
+      fail(LFD_E_INVALID_ARGUMENT, "metadata value of '%s' exceeds 1 MiB", key);
+    h->metadata()[key] = value;
+  });
+}
+
+LFD_API lfd_status lfd_dataset_get_metadata(const lfd_dataset* ds, const char* key, char* buf,
+                                            size_t capacity, size_t* length_out) {
+  return guard("lfd_dataset_get_metadata", [&] {
+    auto h = dataset_ro(ds);
+    require_arg(key, "key");
+    auto it = h->metadata().find(key);
+    if (it == h->metadata().end()) fail(LFD_E_NOT_FOUND, "metadata key '%s' is not set", key);
+    copy_string_out(it->second, buf, capacity, length_out);
+  });
+}
+
+LFD_API lfd_status lfd_dataset_begin_episode(lfd_dataset* ds, int32_t quality_level) {
+  return guard("lfd_dataset_begin_episode", [&] { dataset_rw(ds)->begin_episode(quality_level); });
+}
+
+LFD_API lfd_status lfd_dataset_add_step(lfd_dataset* ds, const float* obs, const float* act,
+                                        float reward) {
+  return guard("lfd_dataset_add_step", [&] {
+    auto h = dataset_rw(ds);
+    require_arg(obs, "obs");
+    require_arg(act, "act");
+    h->add_step(obs, act, reward);
+  });
+}
+
+LFD_API lfd_status lfd_dataset_end_episode(lfd_dataset* ds, const float* final_obs,
+                                           uint32_t end_flags) {
+  return guard("lfd_dataset_end_episode", [&] {
+    auto h = dataset_rw(ds);
+    require_arg(final_obs, "final_obs");
+    h->end_episode(final_obs, end_flags);
+  });
+}
+
+LFD_API lfd_status lfd_dataset_discard_episode(lfd_dataset* ds) {
+  return guard("lfd_dataset_discard_episode", [&] { dataset_rw(ds)->discard_episode(); });
+}
+
+LFD_API lfd_status lfd_dataset_append(lfd_dataset* dst, const lfd_dataset* src) {
+  return guard("lfd_dataset_append", [&] {
+    if (static_cast<const void*>(dst) == static_cast<const void*>(src))
+      fail(LFD_E_INVALID_ARGUMENT, "dst and src are the same dataset");
+    auto d = lookup<Dataset>(dst, Kind::kDataset, Access::kExclusive, "dst");
+    auto s = dataset_ro(src, "src");
+    if (d->has_open_episode())
+      fail(LFD_E_STATE, "dst has an open episode; end or discard it first");
+    if (d->obs_dim() != s->obs_dim())
+      fail(LFD_E_DIMENSION, "src has %u observation values, dst has %u", s->obs_dim(),
+           d->obs_dim());
+    if (!d->action_space().compatible(s->action_space()))
+      fail(LFD_E_DIMENSION, "src holds %s actions, dst holds %s",
+           s->action_space().describe().c_str(), d->action_space().describe().c_str());
+    Dataset copy = *d;  // all or nothing
+    for (const Episode& ep : s->episodes()) copy.add_episode(ep);
+    *d = std::move(copy);
+  });
+}
+
+LFD_API lfd_status lfd_dataset_save(const lfd_dataset* ds, const char* path) {
+  return guard("lfd_dataset_save", [&] {
+    auto h = dataset_ro(ds);
+    require_arg(path, "path");
+    save_dataset(*h, path);
+  });
+}
+
+LFD_API lfd_status lfd_dataset_load(const char* path, lfd_dataset** out) {
+  return guard("lfd_dataset_load", [&] {
+    require_arg(path, "path");
+    require_arg(out, "out");
+    std::unique_ptr<Dataset> d(new Dataset(load_dataset(path)));
+    *out = wrap(d.get());
+    d.release();
+  });
+}
+
+LFD_API lfd_status lfd_dataset_load_memory(const void* bytes, size_t size, lfd_dataset** out) {
+  return guard("lfd_dataset_load_memory", [&] {
+    require_arg(bytes, "bytes");
+    require_arg(out, "out");
+    std::unique_ptr<Dataset> d(
+        new Dataset(parse_dataset(static_cast<const uint8_t*>(bytes), size)));
+    *out = wrap(d.get());
+    d.release();
+  });
+}
+
+LFD_API lfd_status lfd_dataset_info(const lfd_dataset* ds, struct lfd_dataset_info* out) {
+  return guard("lfd_dataset_info", [&] {
+    auto h = dataset_ro(ds);
+    require_struct(out, out ? out->struct_size : 0, sizeof(struct lfd_dataset_info), "out");
+    struct lfd_dataset_info r;
+    std::memset(&r, 0, sizeof r);
+    r.struct_size = sizeof r;
+    r.obs_dim = h->obs_dim();
+    r.act_dim = h->act_dim();
+    r.action_kind = h->action_space().kind;
+    r.n_actions = h->action_space().n;
+    const auto stats = h->level_stats();
+    r.num_levels = static_cast<uint32_t>(stats.size());
+    r.episodes = h->episodes().size();
+    r.steps = h->total_steps();
+    r.num_fields = static_cast<uint32_t>(h->fields().size());
+    r.open_episode = h->has_open_episode() ? 1 : 0;
+    double ret = 0, succ = 0;
+    for (const Episode& ep : h->episodes()) {
+      ret += ep.episode_return();
+      succ += ep.success() ? 1 : 0;
+    }
+    if (r.episodes) {
+      r.mean_return = ret / static_cast<double>(r.episodes);
+      r.success_rate = succ / static_cast<double>(r.episodes);
+    }
+    *out = r;
+  });
+}
+
+LFD_API lfd_status lfd_dataset_level_info(const lfd_dataset* ds, uint32_t index,
+                                          lfd_level_info* out) {
+  return guard("lfd_dataset_level_info", [&] {
+    auto h = dataset_ro(ds);
+    require_struct(out, out ? out->struct_size : 0, sizeof(lfd_level_info), "out");
+    const auto stats = h->level_stats();
+    if (index >= stats.size())
+      fail(LFD_E_INVALID_ARGUMENT, "index is %u; the dataset has %zu quality levels", index,
+           stats.size());
+    const LevelStats& s = stats[index];
+    lfd_level_info r;
+    r.struct_size = sizeof r;
+    r.level = s.level;
+    r.episodes = s.episodes;
+    r.steps = s.steps;
+    r.mean_return = s.mean_return;
+    r.std_return = s.std_return;
+    r.success_rate = s.success_rate;
+    r.mean_length = s.mean_length;
+    *out = r;
+  });
+}
+
+LFD_API lfd_status lfd_dataset_episode_info(const lfd_dataset* ds, uint64_t index,
+                                            lfd_episode_info* out) {
+  return guard("lfd_dataset_episode_info", [&] {
+    auto h = dataset_ro(ds);
+    require_struct(out, out ? out->struct_size : 0, sizeof(lfd_episode_info), "out");
+    if (index >= h->episodes().size())
+      fail(LFD_E_INVALID_ARGUMENT, "index is %llu; the dataset has %zu episodes",
+           static_cast<unsigned long long>(index), h->episodes().size());
+    const Episode& ep = h->episodes()[index];
+    lfd_episode_info r;
+    r.struct_size = sizeof r;
+    r.quality_level = ep.quality_level;
+    r.steps = ep.steps();
+    r.end_flags = ep.end_flags;
+    r.episode_return = ep.episode_return();
+    *out = r;
+  });
+}
+
+LFD_API lfd_status lfd_dataset_episode_data(const lfd_dataset* ds, uint64_t index,
+                                            float* obs_out, float* act_out, float* reward_out) {
+  return guard("lfd_dataset_episode_data", [&] {
+    auto h = dataset_ro(ds);
+    if (index >= h->episodes().size())
+      fail(LFD_E_INVALID_ARGUMENT, "index is %llu; the dataset has %zu episodes",
+           static_cast<unsigned long long>(index), h->episodes().size());
+    const Episode& ep = h->episodes()[index];
+    if (obs_out) std::copy(ep.obs.begin(), ep.obs.end(), obs_out);
+    if (act_out) std::copy(ep.act.begin(), ep.act.end(), act_out);
+    if (reward_out) std::copy(ep.rew.begin(), ep.rew.end(), reward_out);
+  });
+}
+
+LFD_API lfd_status lfd_dataset_destroy(lfd_dataset* ds) {
+  return guard("lfd_dataset_destroy", [&] {
+    destroy(reinterpret_cast<uintptr_t>(ds), Kind::kDataset, "ds");
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,174 @@
+// lfd_env_*.
+#include <cmath>
+
+#include "capi/objects.h"
+#include "env/callback_env.h"
+
+using namespace lfd;
+using namespace lfd::capi;
+
+namespace {
+
+Handle<EnvObject> env_rw(lfd_env* env) {
+  return lookup<EnvObject>(env, Kind::kEnv, Access::kExclusive, "env");
+}
+Handle<EnvObject> env_ro(const lfd_env* env) {
+  return lookup<EnvObject>(env, Kind::kEnv, Access::kShared, "env");
+}
+// Outputs are written only on success: envs write here first.
+float* scratch(size_t n) {
+  thread_local std::vector<float> buf;
+  if (buf.size() < n) buf.resize(n);
+  return buf.data();
+}
+
+lfd_env* wrap(std::unique_ptr<Env> e) {
+  std::unique_ptr<EnvObject> o(new EnvObject{std::move(e)});
+  lfd_env* h = reinterpret_cast<lfd_env*>(register_typed(Kind::kEnv, o.get()));
+  o.release();
+  return h;
+}
+
+}  // namespace
+
+extern "C" {
+
+LFD_API lfd_status lfd_env_create(const char* spec, const lfd_config* cfg, lfd_env** out) {
+  return guard("lfd_env_create", [&] {
+    require_arg(spec, "spec");
+    require_arg(out, "out");
+    *out = wrap(make_env(spec, config_of(cfg)));
+  });
+}
+
+LFD_API lfd_status lfd_env_create_callbacks(const lfd_env_callbacks* cb, void* user,
+                                            lfd_env** out) {
+  return guard("lfd_env_create_callbacks", [&] {
+    require_arg(cb, "cb");
+    require_arg(out, "out");
+    *out = wrap(make_callback_env(*cb, user));
+  });
+}
+
+LFD_API lfd_status lfd_env_reset(lfd_env* env, uint64_t seed, float* obs_out) {
+  return guard("lfd_env_reset", [&] {
+    auto h = env_rw(env);
+    require_arg(obs_out, "obs_out");
+    float* tmp = scratch(h->env->spec().obs_dim);
+    h->env->reset(seed, tmp);
+    std::copy(tmp, tmp + h->env->spec().obs_dim, obs_out);
+  });
+}
+
+LFD_API lfd_status lfd_env_step(lfd_env* env, const float* act, float* obs_out,
+                                float* reward_out, uint32_t* end_flags_out) {
+  return guard("lfd_env_step", [&] {
+    auto h = env_rw(env);
+    require_arg(act, "act");
+    require_arg(obs_out, "obs_out");
+    require_arg(reward_out, "reward_out");
+    require_arg(end_flags_out, "end_flags_out");
+    float* tmp = scratch(h->env->spec().obs_dim);
+    const StepResult r = h->env->step(act, tmp);
+    std::copy(tmp, tmp + h->env->spec().obs_dim, obs_out);
+    *reward_out = r.reward;
+    *end_flags_out = r.end_flags;
+  });
+}
+
+LFD_API lfd_status lfd_env_info(const lfd_env* env, struct lfd_env_info* out) {
+  return guard("lfd_env_info", [&] {
+    auto h = env_ro(env);
+    require_struct(out, out ? out->struct_size : 0, sizeof(struct lfd_env_info), "out");
+    const EnvSpec& s = h->env->spec();
+    struct lfd_env_info r;
+    std::memset(&r, 0, sizeof r);
+    r.struct_size = sizeof r;
+    r.obs_dim = s.obs_dim;
+    r.act_dim = s.act_space.dim;
+    r.action_kind = s.act_space.kind;
+    r.n_actions = s.act_space.n;
+    r.horizon = s.horizon;
+    r.has_bounds = s.act_space.bounded() ? 1 : 0;
+    r.has_expert = s.has_expert ? 1 : 0;
+    r.state_dim = s.state_dim;
+    r.num_fields = static_cast<uint32_t>(s.fields.size());
+    std::snprintf(r.name, sizeof r.name, "%s", s.name.c_str());
+    *out = r;
+  });
+}
+
+LFD_API lfd_status lfd_env_action_bounds(const lfd_env* env, float* low_out, float* high_out) {
+  return guard("lfd_env_action_bounds", [&] {
+    auto h = env_ro(env);
+    require_arg(low_out, "low_out");
+    require_arg(high_out, "high_out");
+    const ActionSpace& as = h->env->spec().act_space;
+    if (as.is_discrete())
+      fail(LFD_E_UNSUPPORTED, "env '%s' has discrete actions, which have no bounds",
+           h->env->spec().name.c_str());
+    for (uint32_t i = 0; i < as.dim; ++i) {
+      low_out[i] = as.low.size() == as.dim ? as.low[i] : -INFINITY;
+      high_out[i] = as.high.size() == as.dim ? as.high[i] : INFINITY;
+    }
+  });
+}
+
+LFD_API lfd_status lfd_env_field(const lfd_env* env, uint32_t index, char* name_out,
+                                 uint32_t* offset_out, uint32_t* size_out) {
+  return guard("lfd_env_field", [&] {
+    auto h = env_ro(env);
+    const auto& fields = h->env->spec().fields;
+    if (index >= fields.size())
+      fail(LFD_E_INVALID_ARGUMENT, "index is %u; env '%s' has %zu fields", index,
+           h->env->spec().name.c_str(), fields.size());
+    if (name_out) std::snprintf(name_out, LFD_NAME_MAX, "%s", fields[index].name.c_str());
+    if (offset_out) *offset_out = fields[index].offset;
+    if (size_out) *size_out = fields[index].size;
+  });
+}
+
+LFD_API lfd_status lfd_env_expert_act(lfd_env* env, const float* obs, float* act_out) {
+  return guard("lfd_env_expert_act", [&] {
+    auto h = env_rw(env);
+    require_arg(obs, "obs");
+    require_arg(act_out, "act_out");
+    require_finite(obs, h->env->spec().obs_dim, "obs");
+    std::vector<float> a(h->env->spec().act_space.dim);
+    h->env->expert_act(obs, a.data());
+    std::copy(a.begin(), a.end(), act_out);
+  });
+}
+
+LFD_API lfd_status lfd_env_get_state(lfd_env* env, double* state_out) {
+  return guard("lfd_env_get_state", [&] {
+    auto h = env_rw(env);
+    require_arg(state_out, "state_out");
+    std::vector<double> s(h->env->spec().state_dim);
+    h->env->get_state(s.data());
+    std::copy(s.begin(), s.end(), state_out);
+  });
+}
+
+LFD_API lfd_status lfd_env_set_state(lfd_env* env, const double* state, float* obs_out) {
+  return guard("lfd_env_set_state", [&] {
+    auto h = env_rw(env);
+    require_arg(state, "state");
+    require_arg(obs_out, "obs_out");
+    const uint32_t n = h->env->spec().state_dim;
+    for (uint32_t i = 0; i < n; ++i)
+      if (!std::isfinite(state[i]))
+        fail(LFD_E_NUMERIC, "state[%u] is not finite", i);
+    std::vector<float> o(h->env->spec().obs_dim);
+    h->env->set_state(state, o.data());
+    std::copy(o.begin(), o.end(), obs_out);
+  });
+}
+
+LFD_API lfd_status lfd_env_destroy(lfd_env* env) {
+  return guard("lfd_env_destroy", [&] {
+    destroy(reinterpret_cast<uintptr_t>(env), Kind::kEnv, "env");
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,57 @@
+#include "capi/boundary.h"
+
+#include <atomic>
+#include <mutex>
+
+namespace lfd::capi {
+namespace {
+
+constexpr size_t kMessageMax = 1024;
+thread_local char t_message[kMessageMax] = {0};
+
+std::mutex g_log_mutex;
+lfd_log_fn g_log_fn = nullptr;
+void* g_log_user = nullptr;
+std::atomic<int32_t> g_log_level{-1};
+
+}  // namespace
+
+lfd_status set_error(lfd_status code, const char* message) noexcept {
+  size_t n = std::strlen(message);
+  if (n >= kMessageMax) n = kMessageMax - 1;
+  std::memcpy(t_message, message, n);
+  t_message[n] = '\0';
+  return code;
+}
+
+void clear_error() noexcept { t_message[0] = '\0'; }
+
+const char* last_error() noexcept { return t_message; }
+
+void log(int32_t level, const std::string& message) noexcept {
+  if (level > g_log_level.load(std::memory_order_relaxed)) return;
+  std::lock_guard<std::mutex> lock(g_log_mutex);
+  if (g_log_fn) g_log_fn(level, message.c_str(), g_log_user);
+}
+
+void copy_string_out(const std::string& s, char* buf, size_t capacity, size_t* length_out) {
+  if (!buf && capacity != 0) fail(LFD_E_INVALID_ARGUMENT, "argument 'buf' is NULL");
+  if (s.size() + 1 > capacity) {
+    if (length_out) *length_out = s.size();
+    fail(LFD_E_INVALID_ARGUMENT, "buffer of %zu bytes is too small; %zu are needed", capacity,
+         s.size() + 1);
+  }
+  std::memcpy(buf, s.data(), s.size());
+  buf[s.size()] = '\0';
+  if (length_out) *length_out = s.size();
+}
+
+lfd_status set_log_callback(lfd_log_fn fn, int32_t max_level, void* user) noexcept {
+  std::lock_guard<std::mutex> lock(g_log_mutex);
+  g_log_fn = fn;
+  g_log_user = user;
+  g_log_level.store(fn ? max_level : -1, std::memory_order_relaxed);
+  return LFD_OK;
+}
+
+}  // namespace lfd::capi

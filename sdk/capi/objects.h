@@ -1,0 +1,32 @@
+// What each handle kind holds.
+#ifndef LFD_SDK_CAPI_OBJECTS_H_
+#define LFD_SDK_CAPI_OBJECTS_H_
+
+#include <memory>
+
+#include "capi/boundary.h"
+#include "core/config.h"
+#include "data/dataset.h"
+#include "env/env.h"
+#include "learners/learner.h"
+#include "policy/policy.h"
+
+namespace lfd::capi {
+
+struct EnvObject {
+  std::unique_ptr<Env> env;
+};
+struct LearnerObject {
+  std::unique_ptr<Learner> learner;
+  uintptr_t env_handle = 0;  // the env given to set_env (not owned)
+};
+struct PolicyObject {
+  std::unique_ptr<const Policy> policy;
+};
+
+// Config of a (possibly NULL) handle, copied.
+Config config_of(const lfd_config* cfg);
+
+}  // namespace lfd::capi
+
+#endif  // LFD_SDK_CAPI_OBJECTS_H_

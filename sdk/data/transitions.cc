@@ -1,0 +1,74 @@
+#include "data/transitions.h"
+
+#include "core/error.h"
+
+namespace lfd {
+
+Transitions Transitions::from(const std::vector<Dataset>& datasets) {
+  Transitions t;
+  if (datasets.empty()) return t;
+  t.obs_dim = datasets.front().obs_dim();
+  t.act_dim = datasets.front().act_dim();
+  size_t n = 0;
+  for (const auto& ds : datasets) n += ds.total_steps();
+  if (n > UINT32_MAX) fail(LFD_E_INVALID_ARGUMENT, "%zu transitions exceed the 2^32 limit", n);
+  t.obs.resize(t.obs_dim, n);
+  t.next_obs.resize(t.obs_dim, n);
+  t.act.resize(t.act_dim, n);
+  t.rew.resize(n);
+  t.terminal.resize(n);
+  t.level.resize(n);
+  t.episode.resize(n);
+  t.step.resize(n);
+  size_t k = 0;
+  uint32_t ep_index = 0;
+  for (const auto& ds : datasets) {
+    for (const Episode& ep : ds.episodes()) {
+      const uint32_t T = ep.steps();
+      for (uint32_t s = 0; s < T; ++s, ++k) {
+        t.obs.col(k) = Eigen::Map<const Eigen::VectorXf>(ep.obs.data() + size_t{s} * t.obs_dim, t.obs_dim);
+        t.next_obs.col(k) =
+            Eigen::Map<const Eigen::VectorXf>(ep.obs.data() + size_t{s + 1} * t.obs_dim, t.obs_dim);
+        t.act.col(k) = Eigen::Map<const Eigen::VectorXf>(ep.act.data() + size_t{s} * t.act_dim, t.act_dim);
+        t.rew[k] = ep.rew[s];
+        t.terminal[k] = (s + 1 == T) && (ep.end_flags & LFD_END_TERMINATED) ? 1 : 0;
+        t.level[k] = ep.quality_level;
+        t.episode[k] = ep_index;
+        t.step[k] = s;
+      }
+      ++ep_index;
+    }
+  }
+  return t;
+}
+
+void gather_columns(const Eigen::MatrixXf& src, const uint32_t* idx, size_t n,
+                    Eigen::MatrixXf& dst) {
+  dst.resize(src.rows(), static_cast<Eigen::Index>(n));
+  for (size_t i = 0; i < n; ++i) dst.col(i) = src.col(idx[i]);
+}
+
+void EpochSampler::shuffle(Rng& rng) {
+  order_ = pool_;
+  for (size_t i = order_.size(); i > 1; --i) {
+    const size_t j = rng.uniform_int(i);
+    std::swap(order_[i - 1], order_[j]);
+  }
+  pos_ = 0;
+}
+
+size_t EpochSampler::next(size_t n, const uint32_t** out) {
+  const size_t left = order_.size() - pos_;
+  const size_t k = n < left ? n : left;
+  *out = order_.data() + pos_;
+  pos_ += k;
+  return k;
+}
+
+void EpochSampler::restore(std::vector<uint32_t> order, size_t pos) {
+  if (pos > order.size()) fail(LFD_E_FORMAT, "sampler position %zu beyond %zu", pos, order.size());
+  order_ = std::move(order);
+  pos_ = pos;
+}
+
+}  // namespace lfd

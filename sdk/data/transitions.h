@@ -1,0 +1,61 @@
+// Demonstrations flattened into column-per-sample matrices for minibatch
+// training, and an epoch-shuffling minibatch sampler. Shared by every
+// offline learner.
+#ifndef LFD_SDK_DATA_TRANSITIONS_H_
+#define LFD_SDK_DATA_TRANSITIONS_H_
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/rng.h"
+#include "data/dataset.h"
+
+namespace lfd {
+
+struct Transitions {
+  uint32_t obs_dim = 0, act_dim = 0;
+  Eigen::MatrixXf obs;       // obs_dim x N
+  Eigen::MatrixXf act;       // act_dim x N
+  Eigen::MatrixXf next_obs;  // obs_dim x N
+  Eigen::VectorXf rew;       // N
+  std::vector<uint8_t> terminal;  // 1 when the episode terminated (not truncated) after it
+  std::vector<int32_t> level;     // quality level of the episode
+  std::vector<uint32_t> episode;  // index of the episode over all datasets
+  std::vector<uint32_t> step;     // time step within the episode
+
+  size_t size() const { return rew.size(); }
+  // Flattens the complete episodes of every dataset, in order.
+  static Transitions from(const std::vector<Dataset>& datasets);
+  uint32_t num_episodes() const { return episode.empty() ? 0 : episode.back() + 1; }
+};
+
+// Copies the columns `idx` of src into dst (resized to rows x idx.size()).
+void gather_columns(const Eigen::MatrixXf& src, const uint32_t* idx, size_t n,
+                    Eigen::MatrixXf& dst);
+
+// Visits a pool of sample indices in a fresh random order each epoch.
+class EpochSampler {
+ public:
+  EpochSampler() = default;
+  explicit EpochSampler(std::vector<uint32_t> pool) : pool_(std::move(pool)) {}
+  // Starts a new epoch (shuffles with rng).
+  void shuffle(Rng& rng);
+  // Up to n indices of the current epoch; fewer at its end; 0 when done.
+  size_t next(size_t n, const uint32_t** out);
+  bool epoch_done() const { return pos_ >= order_.size(); }
+  size_t pool_size() const { return pool_.size(); }
+  // For checkpoints.
+  const std::vector<uint32_t>& order() const { return order_; }
+  size_t position() const { return pos_; }
+  void restore(std::vector<uint32_t> order, size_t pos);
+
+ private:
+  std::vector<uint32_t> pool_, order_;
+  size_t pos_ = 0;
+};
+
+}  // namespace lfd
+
+#endif  // LFD_SDK_DATA_TRANSITIONS_H_

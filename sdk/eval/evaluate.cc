@@ -1,0 +1,154 @@
+#include "eval/evaluate.h"
+
+#include <cmath>
+#include <vector>
+
+#include "core/error.h"
+#include "core/rng.h"
+
+namespace lfd {
+
+void check_compatible(const Policy& policy, const Env& env) {
+  const EnvSpec& es = env.spec();
+  if (policy.obs_dim() != es.obs_dim)
+    fail(LFD_E_DIMENSION, "policy takes %u observation values, env '%s' gives %u",
+         policy.obs_dim(), es.name.c_str(), es.obs_dim);
+  const ActionSpace& pa = policy.snapshot().act_space;
+  if (!pa.compatible(es.act_space))
+    fail(LFD_E_DIMENSION, "policy acts in %s, env '%s' expects %s", pa.describe().c_str(),
+         es.name.c_str(), es.act_space.describe().c_str());
+}
+
+EvalResult evaluate(const Policy& policy, Env& env, uint32_t episodes, uint64_t seed,
+                    ProgressReporter* progress) {
+  if (episodes == 0) fail(LFD_E_INVALID_ARGUMENT, "argument 'episodes' is 0; expected >= 1");
+  check_compatible(policy, env);
+  const EnvSpec& es = env.spec();
+  const uint32_t limit = es.horizon ? es.horizon : kDefaultEvalStepLimit;
+  std::vector<float> obs(es.obs_dim), act(es.act_space.dim);
+  double sum = 0, sum_sq = 0, successes = 0, length = 0;
+  for (uint32_t ep = 0; ep < episodes; ++ep) {
+    env.reset(seed + ep, obs.data());
+    double ret = 0;
+    uint32_t t = 0, flags = 0;
+    while (t < limit) {
+      policy.act(obs.data(), act.data());
+      const StepResult r = env.step(act.data(), obs.data());
+      ret += r.reward;
+      ++t;
+      flags = r.end_flags;
+      if (flags) break;
+    }
+    sum += ret;
+    sum_sq += ret * ret;
+    length += t;
+    if (flags & LFD_END_SUCCESS) successes += 1;
+    if (progress) progress->report(ep + 1, NAN, sum / (ep + 1));
+  }
+  EvalResult r;
+  r.episodes = episodes;
+  r.mean_return = sum / episodes;
+  r.std_return = std::sqrt(std::max(0.0, sum_sq / episodes - r.mean_return * r.mean_return));
+  r.success_rate = successes / episodes;
+  r.mean_length = length / episodes;
+  return r;
+}
+
+void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& ds,
+            ProgressReporter* progress) {
+  const EnvSpec& es = env.spec();
+  if (ds.has_open_episode())
+    fail(LFD_E_STATE, "dataset has an open episode; end or discard it before recording");
+  if (ds.obs_dim() != es.obs_dim)
+    fail(LFD_E_DIMENSION, "dataset has %u observation values, env '%s' gives %u", ds.obs_dim(),
+         es.name.c_str(), es.obs_dim);
+  if (!ds.action_space().compatible(es.act_space))
+    fail(LFD_E_DIMENSION, "dataset holds %s actions, env '%s' expects %s",
+         ds.action_space().describe().c_str(), es.name.c_str(), es.act_space.describe().c_str());
+  if (policy) {
+    check_compatible(*policy, env);
+  } else if (!es.has_expert) {
+    fail(LFD_E_UNSUPPORTED, "env '%s' has no scripted expert; pass a policy", es.name.c_str());
+  }
+  if (!(opt.noise >= 0.0f) || !std::isfinite(opt.noise))
+    fail(LFD_E_INVALID_ARGUMENT, "noise is %g; expected a finite value >= 0",
+         static_cast<double>(opt.noise));
+  if (es.act_space.is_discrete() && opt.noise > 1.0f)
+    fail(LFD_E_INVALID_ARGUMENT, "noise is %g; for discrete actions it is a probability in [0, 1]",
+         static_cast<double>(opt.noise));
+  if (opt.quality_level < -1 || opt.quality_level > 1000)
+    fail(LFD_E_INVALID_ARGUMENT, "quality_level is %d; expected -1..1000", opt.quality_level);
+  if (opt.episodes == 0) return;
+
+  if (ds.fields().empty()) ds.fields() = es.fields;
+  auto& meta = ds.metadata();
+  if (!meta.count("task")) meta["task"] = es.name;
+  if (!meta.count("generator")) meta["generator"] = "lfd_record";
+
+  const std::string source =
+      strformat("%s noise=%g seed=%llu", policy ? ("policy:" + policy->snapshot().algorithm).c_str()
+                                                : "expert",
+                static_cast<double>(opt.noise), static_cast<unsigned long long>(opt.seed));
+  const ActionSpace& as = es.act_space;
+  std::vector<float> sigma(as.dim, opt.noise);
+  if (!as.is_discrete() && as.bounded())
+    for (uint32_t i = 0; i < as.dim; ++i) sigma[i] = opt.noise * 0.5f * (as.high[i] - as.low[i]);
+
+  const uint32_t max_attempts = opt.max_attempts ? opt.max_attempts : 100u * opt.episodes;
+  const uint32_t limit = es.horizon ? es.horizon : kDefaultEvalStepLimit;
+  std::vector<float> obs(es.obs_dim), prev(es.obs_dim), act(as.dim);
+  uint32_t kept = 0, attempt = 0;
+  if (progress) progress->set_total(opt.episodes);
+  while (kept < opt.episodes) {
+    if (attempt >= max_attempts)
+      fail(LFD_E_NOT_FOUND,
+           "only %u of %u requested successful episodes after %u attempts (noise %g)", kept,
+           opt.episodes, attempt, static_cast<double>(opt.noise));
+    const uint64_t episode_seed = opt.seed + attempt;
+    ++attempt;
+    uint64_t mix = episode_seed ^ 0x6C6664726563ull;  // noise stream differs from the env's
+    Rng rng(splitmix64(mix));
+    env.reset(episode_seed, obs.data());
+    ds.begin_episode(opt.quality_level);
+    ds.set_open_episode_source(source);
+    uint32_t flags = 0, t = 0;
+    try {
+      while (t < limit) {
+        if (policy)
+          policy->act(obs.data(), act.data());
+        else
+          env.expert_act(obs.data(), act.data());
+        if (as.is_discrete()) {
+          if (opt.noise > 0.0f && rng.uniform() < opt.noise)
+            act[0] = static_cast<float>(rng.uniform_int(as.n));
+        } else if (opt.noise > 0.0f) {
+          for (uint32_t i = 0; i < as.dim; ++i)
+            act[i] += static_cast<float>(sigma[i] * rng.normal());
+          as.clip(act.data());
+        }
+        prev.swap(obs);
+        const StepResult r = env.step(act.data(), obs.data());
+        ++t;
+        flags = r.end_flags;
+        if (flags & LFD_END_SIM_FAILURE) break;  // not a normal transition: dropped
+        ds.add_step(prev.data(), act.data(), r.reward);
+        if (flags) break;
+      }
+      if (t >= limit && !flags) flags = LFD_END_TRUNCATED;
+      const bool keep = !(flags & LFD_END_SIM_FAILURE) &&
+                        (!opt.only_successful || (flags & LFD_END_SUCCESS));
+      if (keep && ds.has_open_episode()) {
+        ds.end_episode(obs.data(), flags);
+        ++kept;
+      } else {
+        ds.discard_episode();
+      }
+    } catch (...) {
+      if (ds.has_open_episode()) ds.discard_episode();
+      throw;
+    }
+    if (progress) progress->report(kept, NAN, NAN);
+  }
+}
+
+}  // namespace lfd

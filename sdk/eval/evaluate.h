@@ -1,0 +1,48 @@
+// The evaluation protocol and the demonstration recorder: both roll a policy
+// (or an env's scripted expert) out in an Env.
+#ifndef LFD_SDK_EVAL_EVALUATE_H_
+#define LFD_SDK_EVAL_EVALUATE_H_
+
+#include <cstdint>
+
+#include "core/progress.h"
+#include "data/dataset.h"
+#include "env/env.h"
+#include "policy/policy.h"
+
+namespace lfd {
+
+struct EvalResult {
+  uint32_t episodes = 0;
+  double mean_return = 0, std_return = 0, success_rate = 0, mean_length = 0;
+};
+
+// Episodes that never end stop here when the env has no horizon.
+constexpr uint32_t kDefaultEvalStepLimit = 10000;
+
+// Throws LFD_E_DIMENSION when the policy and env disagree.
+void check_compatible(const Policy& policy, const Env& env);
+
+// Runs `episodes` deterministic episodes; episode i is reset with seed + i.
+EvalResult evaluate(const Policy& policy, Env& env, uint32_t episodes, uint64_t seed,
+                    ProgressReporter* progress = nullptr);
+
+struct RecordOptions {
+  uint32_t episodes = 10;
+  uint64_t seed = 0;
+  int32_t quality_level = 0;
+  bool only_successful = false;
+  float noise = 0.0f;
+  uint32_t max_attempts = 0;  // 0 = 100 * episodes
+};
+
+// Appends episodes of `policy` (nullptr: the env's expert) with action noise
+// to `ds`: box actions get N(0, (noise * (high - low) / 2)^2) per coordinate
+// (noise itself as the std when unbounded), then are clipped; discrete
+// actions are replaced by a uniform choice with probability `noise`.
+void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& ds,
+            ProgressReporter* progress = nullptr);
+
+}  // namespace lfd
+
+#endif  // LFD_SDK_EVAL_EVALUATE_H_

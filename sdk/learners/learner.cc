@@ -1,0 +1,48 @@
+#include "learners/learner.h"
+
+#include "core/error.h"
+
+namespace lfd {
+
+void Learner::add_demonstrations(const Dataset& ds) {
+  if (started_)
+    fail(LFD_E_STATE, "learner '%s' has started training; add demonstrations before",
+         algorithm().c_str());
+  if (ds.episodes().empty())
+    fail(LFD_E_INVALID_ARGUMENT, "dataset has no complete episode");
+  if (!demos_.empty()) {
+    const Dataset& first = demos_.front();
+    if (first.obs_dim() != ds.obs_dim())
+      fail(LFD_E_DIMENSION, "dataset has %u observation values, earlier demonstrations have %u",
+           ds.obs_dim(), first.obs_dim());
+    if (!first.action_space().compatible(ds.action_space()))
+      fail(LFD_E_DIMENSION, "dataset holds %s actions, earlier demonstrations hold %s",
+           ds.action_space().describe().c_str(), first.action_space().describe().c_str());
+  }
+  if (env_) {
+    if (env_->spec().obs_dim != ds.obs_dim())
+      fail(LFD_E_DIMENSION, "dataset has %u observation values, env '%s' gives %u", ds.obs_dim(),
+           env_->spec().name.c_str(), env_->spec().obs_dim);
+  }
+  Dataset copy = ds;
+  copy.discard_episode();
+  demos_.push_back(std::move(copy));
+}
+
+void Learner::train(uint64_t budget, lfd_progress_fn fn, void* user) {
+  if (budget == 0) budget = default_budget();
+  const uint64_t start = steps_done();
+  ProgressReporter progress(fn, user, "train", budget);
+  progress.set_offset(start);
+  double last_loss = NAN, last_val = NAN;
+  while (!finished()) {
+    const uint64_t spent = steps_done() - start;
+    if (spent >= budget) break;
+    TrainReport r = iterate(budget - spent, progress);
+    last_loss = r.loss;
+    last_val = std::isnan(r.validation_loss) ? r.train_return : r.validation_loss;
+  }
+  progress.report(steps_done(), last_loss, last_val, true);
+}
+
+}  // namespace lfd

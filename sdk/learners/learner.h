@@ -1,0 +1,85 @@
+// The interface every learner implements, and the registry that maps
+// algorithm names to learners.
+#ifndef LFD_SDK_LEARNERS_LEARNER_H_
+#define LFD_SDK_LEARNERS_LEARNER_H_
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/progress.h"
+#include "data/checkpoint.h"
+#include "data/dataset.h"
+#include "data/policy_snapshot.h"
+#include "env/env.h"
+
+namespace lfd {
+
+struct TrainReport {
+  bool finished = false;
+  uint64_t iteration = 0;
+  uint64_t steps = 0;            // gradient steps (offline) or env steps (online) so far
+  double loss = NAN, validation_loss = NAN, train_return = NAN;
+  double elapsed_seconds = 0;
+};
+
+class Learner {
+ public:
+  virtual ~Learner() = default;
+  virtual std::string algorithm() const = 0;
+  // True when the learner needs an env (online). Offline learners may be
+  // given one for evaluation and ignore it.
+  virtual bool online() const { return false; }
+
+  // Copies the demonstrations (default: checks spaces and keeps a copy in
+  // demos_). LFD_E_STATE once training has started.
+  virtual void add_demonstrations(const Dataset& ds);
+  virtual void set_env(Env* env) { env_ = env; }
+
+  // One iteration; `budget_left` caps the units it may spend (0 = none).
+  // Reports progress (rate-limited) through `progress`, which may throw
+  // LFD_E_CANCELLED between gradient steps.
+  virtual TrainReport iterate(uint64_t budget_left, ProgressReporter& progress) = 0;
+  // Units (steps) done so far and whether nothing is left to do.
+  virtual uint64_t steps_done() const = 0;
+  virtual bool finished() const = 0;
+  // Default budget of train(0).
+  virtual uint64_t default_budget() const = 0;
+  virtual bool trained() const = 0;
+
+  virtual PolicySnapshot export_policy() const = 0;
+  virtual LearnerState save_state() const = 0;
+  virtual void load_state(const LearnerState& state) = 0;
+
+  // Runs iterate() until `budget` more units are spent or finished().
+  void train(uint64_t budget, lfd_progress_fn fn, void* user);
+
+  const std::vector<Dataset>& demonstrations() const { return demos_; }
+
+ protected:
+  std::vector<Dataset> demos_;
+  Env* env_ = nullptr;
+  bool started_ = false;
+};
+
+struct LearnerInfo {
+  std::string name;
+  std::string summary;
+  std::function<std::unique_ptr<Learner>(const Config&)> create;
+};
+
+// All registered learners, in a fixed order.
+const std::vector<LearnerInfo>& learner_registry();
+// Creates by name (LFD_E_NOT_FOUND listing the names); the learner reads
+// and validates cfg (LFD_E_CONFIG).
+std::unique_ptr<Learner> make_learner(const std::string& name, const Config& cfg);
+// Rebuilds a learner from a checkpoint's state.
+std::unique_ptr<Learner> restore_learner(const LearnerState& state);
+
+}  // namespace lfd
+
+#endif  // LFD_SDK_LEARNERS_LEARNER_H_

@@ -1,0 +1,36 @@
+#include <string>
+
+#include "core/error.h"
+#include "learners/bc/bc.h"
+#include "learners/learner.h"
+
+namespace lfd {
+
+const std::vector<LearnerInfo>& learner_registry() {
+  static const std::vector<LearnerInfo> registry = {
+      {"bc", "behavior cloning (MSE, Gaussian NLL, or cross-entropy), optionally level-weighted",
+       [](const Config& c) { return std::unique_ptr<Learner>(new BcLearner(c)); }},
+  };
+  return registry;
+}
+
+std::unique_ptr<Learner> make_learner(const std::string& name, const Config& cfg) {
+  for (const auto& info : learner_registry())
+    if (info.name == name) return info.create(cfg);
+  std::string names;
+  for (const auto& info : learner_registry()) names += (names.empty() ? "" : ", ") + info.name;
+  fail(LFD_E_NOT_FOUND, "unknown algorithm '%s'; known: %s", name.c_str(), names.c_str());
+}
+
+std::unique_ptr<Learner> restore_learner(const LearnerState& state) {
+  for (const auto& info : learner_registry())
+    if (info.name == state.algorithm) {
+      std::unique_ptr<Learner> l = info.create(state.config);
+      l->load_state(state);
+      return l;
+    }
+  fail(LFD_E_NOT_FOUND, "checkpoint is for algorithm '%s', which this build does not have",
+       state.algorithm.c_str());
+}
+
+}  // namespace lfd
