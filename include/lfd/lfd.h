@@ -544,9 +544,11 @@ LFD_API lfd_status lfd_learner_list(char* buf, size_t capacity,
 LFD_API lfd_status lfd_learner_add_demonstrations(lfd_learner* learner,
                                                   const lfd_dataset* ds);
 
-/** Gives an online learner its environment (not owned; must outlive the
- *  learner's use of it). Offline learners keep it for evaluation only and
- *  return LFD_OK. Errors: LFD_E_INVALID_HANDLE, LFD_E_DIMENSION. */
+/** Gives an online learner its environment (not owned; env = NULL detaches
+ *  it). The env is looked up again at every training call, so destroying it
+ *  early gives LFD_E_INVALID_HANDLE there, never a crash. Offline learners
+ *  accept an env and do not need one. Errors: LFD_E_INVALID_HANDLE,
+ *  LFD_E_DIMENSION (env and demonstrations disagree). */
 LFD_API lfd_status lfd_learner_set_env(lfd_learner* learner, lfd_env* env);
 
 /** Trains until `budget` more units (gradient steps offline, env steps

@@ -58,12 +58,16 @@ class Env {
   virtual void do_expert_act(const float* obs, float* act);
   virtual void do_get_state(double* state);
   virtual void do_set_state(const double* state, float* obs);
+  // For do_set_state: a task whose state holds the step counter restores it
+  // here (set_state otherwise starts counting the horizon from 0 again).
+  void restore_steps_in_episode(uint32_t t) { t_ = t; }
   EnvSpec spec_;
 
  private:
   bool active_ = false;
   uint32_t t_ = 0;
   std::vector<float> act_buf_;
+  bool has_state_ = false;       // reset or set_state has succeeded once
 };
 
 // Creates an env from "prefix:name?key=value&..." merged over cfg (the

@@ -1,0 +1,18 @@
+// builtin:mountain_car -- see docs/envs.md for its dynamics, reward, success rule,
+// options and scripted expert.
+#ifndef LFD_SDK_ENV_BUILTIN_MOUNTAIN_CAR_H_
+#define LFD_SDK_ENV_BUILTIN_MOUNTAIN_CAR_H_
+
+#include <memory>
+
+#include "core/config.h"
+#include "env/env.h"
+
+namespace lfd {
+
+// Options are read with ConfigReader (unknown keys: LFD_E_CONFIG).
+std::unique_ptr<Env> make_mountain_car(const Config& cfg);
+
+}  // namespace lfd
+
+#endif  // LFD_SDK_ENV_BUILTIN_MOUNTAIN_CAR_H_
