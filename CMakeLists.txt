@@ -18,6 +18,15 @@ option(LFD_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(LFD_BUILD_ADAPTERS "Build the MuJoCo and Bullet adapters when found" ON)
 option(LFD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LFD_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+if(LFD_BUILD_FUZZ)
+  # The libFuzzer targets (tests/fuzz) link the lfd_* static libraries, which
+  # need coverage instrumentation and the same sanitizers.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "LFD_BUILD_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(FlatBuffers REQUIRED CONFIG)
@@ -72,7 +81,11 @@ function(lfd_area name)
   target_include_directories(${name} PUBLIC
     ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/sdk ${LFD_GEN_DIR})
   target_link_libraries(${name} PUBLIC ${A_DEPS})
-  target_compile_definitions(${name} PUBLIC LFD_BUILDING_LIBRARY
+  # EIGEN_MAX_ALIGN_BYTES=64: every Eigen-owned buffer starts on a 64-byte
+  # boundary in every translation unit, so the AVX2/AVX-512 kernels of sdk/nn
+  # see the same alignment whatever the heap addresses are, and results are
+  # bit-identical run to run (their loops peel to alignment).
+  target_compile_definitions(${name} PUBLIC LFD_BUILDING_LIBRARY EIGEN_MAX_ALIGN_BYTES=64
     $<$<NOT:$<CONFIG:Debug>>:EIGEN_NO_DEBUG>)
   target_compile_options(${name} PRIVATE ${LFD_WARNINGS})
   set_target_properties(${name} PROPERTIES

@@ -37,6 +37,8 @@ if(LFD_CAPI_TEST_SOURCES)
   gtest_discover_tests(lfd_capi_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS capi)
 endif()
 
+add_subdirectory(python)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/abi/CMakeLists.txt)
   add_subdirectory(abi)
 endif()

@@ -1,1 +1,208 @@
-int main() { return 0; }
+// `lfd`: the command-line host of liblfd. It uses only the public C API;
+// this file maps the command line onto the run_* functions of commands.h.
+//
+// Exit status: 0 success, 1 an lfd call failed ("lfd: error: LFD_E_...:
+// message" on stderr), 2 the command line is wrong.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.h"
+#include "handles.h"
+#include "progress.h"
+#include "table.h"
+
+namespace lfd::cli {
+namespace {
+
+constexpr const char* kSpecHelp =
+    "environment spec, e.g. builtin:point_reach or "
+    "'builtin:mountain_car?actions=continuous' (see lfd envs)";
+
+// Refuses a library older than, or incompatible with, the header this binary
+// was compiled against.
+void check_library_version() {
+  const uint32_t v = lfd_version();
+  if (v / 1000000 != LFD_VERSION_MAJOR || v < LFD_VERSION_NUMBER) {
+    throw Failure(LFD_E_UNSUPPORTED,
+                  format("liblfd %u.%u.%u is loaded but this lfd needs %d.x.y, at least %d.%d.%d",
+                         v / 1000000, (v / 1000) % 1000, v % 1000, LFD_VERSION_MAJOR,
+                         LFD_VERSION_MAJOR, LFD_VERSION_MINOR, LFD_VERSION_PATCH));
+  }
+}
+
+void print_log(int32_t level, const char* message, void*) {
+  static const char* const kNames[] = {"error", "warning", "info", "debug"};
+  std::fprintf(stderr, "lfd: %s: %s\n", level >= 0 && level <= 3 ? kNames[level] : "log", message);
+}
+
+// The registered learners, for the help text ("?" if the list is unavailable).
+std::string learner_names() {
+  char buf[1024];
+  size_t length = 0;
+  if (lfd_learner_list(buf, sizeof buf, &length) != LFD_OK) return "?";
+  return buf;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"lfd: learn control policies from imperfect demonstrations.", "lfd"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", [] {
+    const uint32_t v = lfd_version();
+    return format("lfd %d.%d.%d (liblfd %u.%u.%u)", LFD_VERSION_MAJOR, LFD_VERSION_MINOR,
+                  LFD_VERSION_PATCH, v / 1000000, (v / 1000) % 1000, v % 1000);
+  });
+  app.footer("Run 'lfd COMMAND --help' for the options of a command.");
+  int verbosity = 0;
+  app.add_flag("-v,--verbose", verbosity, "print lfd's log messages on stderr (-vv: debug too)");
+
+  QuickstartOptions qs;
+  CLI::App* quickstart = app.add_subcommand(
+      "quickstart",
+      "Record imperfect demonstrations of a built-in task at two quality levels, train "
+      "behavior cloning on them and compare the policy with its demonstrators (no files "
+      "needed)");
+  quickstart->add_option("--env", qs.env, kSpecHelp)->capture_default_str();
+  quickstart->add_option("--seed", qs.seed, "seed of recording and evaluation")
+      ->capture_default_str();
+  quickstart->add_option("--episodes", qs.episodes, "demonstrations per quality level")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  quickstart
+      ->add_option("--eval-episodes", qs.eval_episodes,
+                   "episodes for the expert and the learned policy")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  quickstart->add_option("--noise", qs.noise_good, "expert noise of quality level 0")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  quickstart->add_option("--bad-noise", qs.noise_bad, "expert noise of quality level 1")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  quickstart->add_option("--steps", qs.steps, "BC gradient steps (0 = the learner's default)")
+      ->capture_default_str();
+  quickstart->add_option("--out", qs.out,
+                         "directory to save demos.lfdd and policy.lfdp in (default: save nothing)");
+  quickstart->add_flag("--force", qs.force, "overwrite files in --out");
+
+  CLI::App* demos = app.add_subcommand("demos", "Demonstration datasets (.lfdd)");
+  demos->require_subcommand(1);
+  RecordOptions rec;
+  CLI::App* record = demos->add_subcommand(
+      "record", "Record demonstrations with an env's scripted expert (or a policy) plus noise");
+  record->add_option("--env", rec.env, kSpecHelp)->required();
+  record
+      ->add_option("--episodes", rec.episodes, "episodes to record (kept, with --only-successful)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  record
+      ->add_option("--noise", rec.noise,
+                   "box: Gaussian noise std as a fraction of half the action range; "
+                   "discrete: probability of a random action")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  record
+      ->add_option("--level", rec.level,
+                   "quality level stored with the episodes (0 = best, -1 = unknown)")
+      ->capture_default_str()
+      ->check(CLI::Range(-1, 1000));
+  record->add_option("--seed", rec.seed, "episode i is reset with seed + i")->capture_default_str();
+  record->add_flag("--only-successful", rec.only_successful, "keep only successful episodes");
+  record
+      ->add_option("--max-attempts", rec.max_attempts,
+                   "with --only-successful, give up after this many episodes "
+                   "(0 = 100 x episodes)")
+      ->capture_default_str();
+  record->add_option("--policy", rec.policy, "roll out this policy (.lfdp) instead of the expert")
+      ->check(CLI::ExistingFile);
+  record->add_option("-o,--out", rec.out, "output dataset (.lfdd)")->required();
+  record->add_flag("--force", rec.force, "overwrite the output if it exists");
+  record->add_flag("--append", rec.append, "add the episodes to the output if it exists");
+
+  TrainOptions tr;
+  CLI::App* train =
+      app.add_subcommand("train", "Train a learner on demonstrations and save the policy");
+  train->add_option("--algo", tr.algo, "learner: " + learner_names() + " (see docs/learners/)")
+      ->capture_default_str();
+  train->add_option("--demos", tr.demos, "demonstration file(s) (.lfdd); repeat or list several")
+      ->check(CLI::ExistingFile);
+  train->add_option("--config", tr.config, "learner setting key=value; repeat for several");
+  train
+      ->add_option("--steps", tr.steps,
+                   "training budget: gradient steps offline, env steps online (0 = default)")
+      ->capture_default_str();
+  train->add_option("--env", tr.env,
+                    std::string(kSpecHelp) +
+                        "; online learners train in it, and the policy is "
+                        "evaluated in it after training");
+  train->add_option("--eval-episodes", tr.eval_episodes, "episodes of that evaluation (0 = none)")
+      ->capture_default_str();
+  train->add_option("--eval-seed", tr.eval_seed, "first seed of that evaluation")
+      ->capture_default_str();
+  train->add_option("-o,--out", tr.out, "output policy (.lfdp)")->required();
+  train->add_option("--checkpoint", tr.checkpoint, "also save the learner state (.lfdc) here");
+  train->add_option("--resume", tr.resume, "continue from a checkpoint (.lfdc)")
+      ->check(CLI::ExistingFile);
+  train->add_flag("--force", tr.force, "overwrite existing output files");
+
+  EvalOptions ev;
+  CLI::App* eval = app.add_subcommand("eval", "Evaluate a policy in an environment");
+  eval->add_option("--policy", ev.policy, "policy file (.lfdp)")->required();
+  eval->add_option("--env", ev.env, kSpecHelp)->required();
+  eval->add_option("--episodes", ev.episodes, "episodes to run")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  eval->add_option("--seed", ev.seed, "episode i is reset with seed + i")->capture_default_str();
+  eval->add_flag("--json", ev.json, "print the result as JSON");
+
+  InfoOptions in;
+  CLI::App* info = app.add_subcommand("info", "Summarize a dataset (.lfdd) or policy (.lfdp)");
+  info->add_option("file", in.file, "file to describe")->required();
+  info->add_flag("--json", in.json, "print the summary as JSON");
+
+  CLI::App* envs = app.add_subcommand("envs", "List the built-in environments");
+  CLI::App* version = app.add_subcommand("version", "Print the versions of lfd and liblfd");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version are "errors" with exit code 0 to CLI11.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "lfd: error: %s\nRun with --help for more information.\n", e.what());
+    return 2;
+  }
+
+  check_library_version();
+  install_interrupt_handler();
+  if (verbosity > 0) {
+    check(lfd_set_log_callback(&print_log, verbosity > 1 ? LFD_LOG_DEBUG : LFD_LOG_INFO, nullptr));
+  }
+  if (*quickstart) return run_quickstart(qs);
+  if (*record) return run_record(rec);
+  if (*train) return run_train(tr);
+  if (*eval) return run_eval(ev);
+  if (*info) return run_info(in);
+  if (*envs) return run_envs();
+  if (*version) return run_version();
+  return 2;
+}
+
+}  // namespace
+}  // namespace lfd::cli
+
+int main(int argc, char** argv) {
+  try {
+    return lfd::cli::run(argc, argv);
+  } catch (const lfd::cli::Failure& e) {
+    std::fprintf(stderr, "lfd: error: %s: %s\n", lfd_status_name(e.status()), e.what());
+    return 1;
+  } catch (const lfd::cli::UsageError& e) {
+    std::fprintf(stderr, "lfd: error: %s\nRun with --help for more information.\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lfd: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -18,10 +18,12 @@ std::map<std::string, ActProcedureFactory>& procedures() {
   return p;
 }
 
-// Per-thread scratch shared by all policies: grows, never shrinks.
+// Per-thread scratch shared by all policies: grows, never shrinks. An Eigen
+// vector, so it is 64-byte aligned like every other nn buffer (results of the
+// vectorized kernels must not depend on where the scratch happens to be).
 float* thread_scratch(size_t n) {
-  thread_local std::vector<float> buf;
-  if (buf.size() < n) buf.resize(n);
+  thread_local nn::Vector buf;
+  if (static_cast<size_t>(buf.size()) < n) buf.resize(static_cast<Eigen::Index>(n));
   return buf.data();
 }
 

@@ -1,0 +1,141 @@
+"""lfd.Dataset: demonstrations, recorded episode by episode or loaded."""
+
+import ctypes
+import os
+
+from . import _native as N
+from ._arrays import FloatIn, FloatOut
+from ._handle import Handle, new_handle
+from .info import DatasetInfo, EpisodeInfo, LevelInfo, _from_struct
+
+
+class Dataset(Handle):
+    """Dataset(obs_dim, act_dim) makes an empty box-action dataset; use
+    Dataset.create_discrete, Dataset.load or Dataset.load_memory for the
+    others. len(ds) is the number of complete episodes."""
+
+    _destroy_name = "lfd_dataset_destroy"
+    _kind = "dataset"
+
+    def __init__(self, obs_dim=None, act_dim=None, _ptr=None):
+        if _ptr is None:
+            if obs_dim is None or act_dim is None:
+                N.fail(N.E_INVALID_ARGUMENT, "Dataset(obs_dim, act_dim) needs both sizes")
+            _ptr = new_handle()
+            N.check(N.lib.lfd_dataset_create(obs_dim, act_dim, ctypes.byref(_ptr)))
+        super().__init__(_ptr)
+        info = self.info()
+        self.obs_dim = info.obs_dim
+        self.act_dim = info.act_dim
+        self.discrete = info.action_kind == N.SPACE_DISCRETE
+        self.n_actions = info.n_actions
+
+    @classmethod
+    def create(cls, obs_dim, act_dim):
+        """An empty dataset for box actions of act_dim values."""
+        return cls(obs_dim, act_dim)
+
+    @classmethod
+    def create_discrete(cls, obs_dim, n_actions):
+        """An empty dataset for discrete actions (one float holding 0..n-1)."""
+        ptr = new_handle()
+        N.check(N.lib.lfd_dataset_create_discrete(obs_dim, n_actions, ctypes.byref(ptr)))
+        return cls(_ptr=ptr)
+
+    @classmethod
+    def load(cls, path):
+        """Loads and fully verifies an .lfdd file (LFD_E_FORMAT if corrupt)."""
+        ptr = new_handle()
+        N.check(N.lib.lfd_dataset_load(N.encode(os.fspath(path), "path"), ctypes.byref(ptr)))
+        return cls(_ptr=ptr)
+
+    @classmethod
+    def load_memory(cls, data):
+        """Loads a whole .lfdd image from bytes (copied)."""
+        data = bytes(data)
+        ptr = new_handle()
+        N.check(N.lib.lfd_dataset_load_memory(data, len(data), ctypes.byref(ptr)))
+        return cls(_ptr=ptr)
+
+    def set_field(self, name, offset, size):
+        """Names observation values [offset, offset+size)."""
+        N.check(N.lib.lfd_dataset_set_field(self._h, N.encode(name, "name"), offset, size))
+
+    def set_metadata(self, key, value):
+        N.check(N.lib.lfd_dataset_set_metadata(self._h, N.encode(key, "key"),
+                                               N.encode(str(value), "value")))
+
+    def get_metadata(self, key, default=None):
+        value = N.get_string(N.lib.lfd_dataset_get_metadata, self._h, key)
+        return default if value is None else value
+
+    def begin_episode(self, quality_level=0):
+        """Opens an episode (quality 0 = best, larger = worse, -1 unknown)."""
+        N.check(N.lib.lfd_dataset_begin_episode(self._h, quality_level))
+
+    def _act(self, act):
+        if self.discrete and isinstance(act, int):
+            act = [float(act)]
+        return FloatIn(act, self.act_dim, "act")
+
+    def add_step(self, obs, act, reward):
+        """Appends (obs seen, act taken, reward received) to the open episode."""
+        o = FloatIn(obs, self.obs_dim, "obs")
+        a = self._act(act)
+        N.check(N.lib.lfd_dataset_add_step(self._h, o.ptr, a.ptr, float(reward)))
+
+    def end_episode(self, final_obs, end_flags=0):
+        """Closes the open episode with its last observation and LFD_END_* flags."""
+        o = FloatIn(final_obs, self.obs_dim, "final_obs")
+        N.check(N.lib.lfd_dataset_end_episode(self._h, o.ptr, end_flags))
+
+    def discard_episode(self):
+        N.check(N.lib.lfd_dataset_discard_episode(self._h))
+
+    def append(self, other):
+        """Appends every complete episode of another dataset (same spaces)."""
+        N.check(N.lib.lfd_dataset_append(self._h, other._h))
+
+    def save(self, path):
+        """Writes the complete episodes to an .lfdd file atomically."""
+        N.check(N.lib.lfd_dataset_save(self._h, N.encode(os.fspath(path), "path")))
+
+    def info(self):
+        out = N.DatasetInfoStruct()
+        N.check(N.lib.lfd_dataset_info(self._h, ctypes.byref(out)))
+        return _from_struct(DatasetInfo, out)
+
+    def levels(self):
+        """LevelInfo of each quality level present, ascending (-1 first)."""
+        result = []
+        for i in range(self.info().num_levels):
+            out = N.LevelInfoStruct()
+            N.check(N.lib.lfd_dataset_level_info(self._h, i, ctypes.byref(out)))
+            result.append(_from_struct(LevelInfo, out))
+        return result
+
+    def episode_info(self, index):
+        out = N.EpisodeInfoStruct()
+        N.check(N.lib.lfd_dataset_episode_info(self._h, index, ctypes.byref(out)))
+        return _from_struct(EpisodeInfo, out)
+
+    def episode(self, index):
+        """(obs, act, reward) of an episode: obs has steps+1 rows of obs_dim,
+        act steps rows of act_dim, reward steps values."""
+        steps = self.episode_info(index).steps
+        obs = FloatOut((steps + 1) * self.obs_dim)
+        act = FloatOut(steps * self.act_dim)
+        rew = FloatOut(steps)
+        N.check(N.lib.lfd_dataset_episode_data(self._h, index, obs.ptr, act.ptr, rew.ptr))
+        return (obs.value((steps + 1, self.obs_dim)), act.value((steps, self.act_dim)),
+                rew.value())
+
+    def __len__(self):
+        return self.info().episodes
+
+    def __repr__(self):
+        if self.closed:
+            return "<lfd.Dataset closed>"
+        i = self.info()
+        return "<lfd.Dataset obs %d act %d, %d episodes, %d steps>" % (
+            i.obs_dim, i.act_dim, i.episodes, i.steps)

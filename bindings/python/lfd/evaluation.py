@@ -1,0 +1,51 @@
+"""lfd.evaluate and lfd.record: the two rollout loops of the library."""
+
+import ctypes
+
+from . import _native as N
+from ._progress import ProgressAdapter
+from .dataset import Dataset
+from .env import check_with_callbacks
+from .info import EvalResult, _from_struct
+
+
+def evaluate(policy, env, episodes=10, seed=0, progress=None):
+    """Runs `episodes` deterministic episodes (episode i reset with seed+i)
+    and returns an EvalResult (mean/std return, success rate, mean length).
+    progress(p) as for Learner.train (units: episodes)."""
+    out = N.EvalResultStruct()
+    adapter = ProgressAdapter(progress)
+    if progress is None:
+        status = N.lib.lfd_evaluate(policy._h, env._h, episodes, seed, ctypes.byref(out))
+    else:
+        status = N.lib.lfd_evaluate_with_progress(policy._h, env._h, episodes, seed,
+                                                  ctypes.byref(out), adapter.c_fn, None)
+    adapter.reraise()
+    check_with_callbacks(status, env)
+    return _from_struct(EvalResult, out)
+
+
+def record(env, dataset=None, *, episodes=10, seed=0, quality_level=0, noise=0.0,
+           only_successful=False, max_attempts=0, policy=None, progress=None):
+    """Rolls out the env's scripted expert (or `policy`) with noise and
+    appends the episodes to `dataset` (a new Dataset matching env if None).
+    Returns the dataset. noise: box, Gaussian std as a fraction of half the
+    action range; discrete, the probability of a random action."""
+    if dataset is None:
+        if env.discrete:
+            dataset = Dataset.create_discrete(env.obs_dim, env.n_actions)
+        else:
+            dataset = Dataset.create(env.obs_dim, env.act_dim)
+    options = N.RecordOptionsStruct()
+    options.episodes = episodes
+    options.seed = seed
+    options.quality_level = quality_level
+    options.only_successful = 1 if only_successful else 0
+    options.noise = noise
+    options.max_attempts = max_attempts
+    adapter = ProgressAdapter(progress)
+    status = N.lib.lfd_record(env._h, policy._h if policy is not None else None,
+                              ctypes.byref(options), dataset._h, adapter.c_fn, None)
+    adapter.reraise()
+    check_with_callbacks(status, env)
+    return dataset

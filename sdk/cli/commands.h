@@ -1,0 +1,79 @@
+// The subcommands of `lfd`. main.cc parses the command line into these
+// option structs; each run_* returns the process exit status and reports
+// failures by throwing Failure or UsageError (see handles.h).
+#ifndef LFD_CLI_COMMANDS_H_
+#define LFD_CLI_COMMANDS_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lfd::cli {
+
+struct QuickstartOptions {
+  std::string env = "builtin:point_reach";
+  uint64_t seed = 0;
+  uint32_t episodes = 50;       // demonstrations recorded per quality level
+  uint32_t eval_episodes = 50;  // episodes for each evaluated row
+  float noise_good = 0.1f;      // level 0
+  float noise_bad = 1.0f;       // level 1
+  uint64_t steps = 0;           // BC gradient steps; 0 = learner default
+  std::string out;              // directory to keep demos and policy, or ""
+  bool force = false;
+};
+int run_quickstart(const QuickstartOptions& options);
+
+struct RecordOptions {
+  std::string env;
+  uint32_t episodes = 10;
+  float noise = 0.0f;
+  int32_t level = 0;
+  uint64_t seed = 0;
+  bool only_successful = false;
+  uint32_t max_attempts = 0;
+  std::string policy;  // .lfdp to roll out instead of the scripted expert
+  std::string out;
+  bool force = false;
+  bool append = false;
+};
+int run_record(const RecordOptions& options);
+
+struct TrainOptions {
+  std::string algo = "bc";
+  std::vector<std::string> demos;
+  std::vector<std::string> config;
+  uint64_t steps = 0;
+  std::string env;
+  uint32_t eval_episodes = 20;
+  uint64_t eval_seed = 1000000;
+  std::string out;
+  std::string checkpoint;
+  std::string resume;
+  bool force = false;
+};
+int run_train(const TrainOptions& options);
+
+struct EvalOptions {
+  std::string policy;
+  std::string env;
+  uint32_t episodes = 20;
+  uint64_t seed = 1000000;
+  bool json = false;
+};
+int run_eval(const EvalOptions& options);
+
+struct InfoOptions {
+  std::string file;
+  bool json = false;
+};
+int run_info(const InfoOptions& options);
+
+int run_envs();
+int run_version();
+
+// Refuses to replace an existing file unless force is set.
+void check_can_write(const std::string& path, bool force);
+
+}  // namespace lfd::cli
+
+#endif  // LFD_CLI_COMMANDS_H_

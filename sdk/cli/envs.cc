@@ -1,0 +1,67 @@
+// `lfd envs` and `lfd version`.
+#include <cstdio>
+
+#include "commands.h"
+#include "handles.h"
+#include "table.h"
+
+namespace lfd::cli {
+
+namespace {
+
+// The API has no listing call yet, so the built-in tasks are named here.
+const char* const kBuiltinSpecs[] = {
+    "builtin:point_reach",
+    "builtin:mountain_car",
+    "builtin:mountain_car?actions=continuous",
+    "builtin:pendulum",
+};
+
+}  // namespace
+
+int run_envs() {
+  Table table({"spec", "obs", "action", "horizon", "expert", "fields"});
+  int available = 0;
+  for (const char* spec : kBuiltinSpecs) {
+    lfd_env* raw = nullptr;
+    const lfd_status status = lfd_env_create(spec, nullptr, &raw);
+    if (status != LFD_OK) {
+      std::fprintf(stderr, "lfd: warning: %s: %s: %s\n", spec, lfd_status_name(status),
+                   lfd_last_error());
+      continue;
+    }
+    Env env(raw);
+    const struct lfd_env_info info = env_info(env.get());
+    std::string fields;
+    for (uint32_t i = 0; i < info.num_fields; ++i) {
+      char name[LFD_NAME_MAX] = {0};
+      uint32_t offset = 0, size = 0;
+      check(lfd_env_field(env.get(), i, name, &offset, &size));
+      if (!fields.empty()) fields += " ";
+      fields += format("%s[%u:%u]", name, offset, offset + size);
+    }
+    std::string action = space_name(info.action_kind, info.act_dim, info.n_actions);
+    if (info.action_kind == LFD_SPACE_BOX && info.has_bounds) {
+      std::vector<float> low(info.act_dim), high(info.act_dim);
+      check(lfd_env_action_bounds(env.get(), low.data(), high.data()));
+      action += format(" [%g, %g]", low[0], high[0]);
+      if (info.act_dim > 1) action += "...";
+    }
+    table.add_row({spec, std::to_string(info.obs_dim), action,
+                   info.horizon ? std::to_string(info.horizon) : "none",
+                   info.has_expert ? "yes" : "no", fields.empty() ? "-" : fields});
+    ++available;
+  }
+  std::printf("%s", table.render().c_str());
+  if (available == 0) throw Failure(LFD_E_NOT_FOUND, "no built-in environment could be created");
+  return 0;
+}
+
+int run_version() {
+  const uint32_t v = lfd_version();
+  std::printf("lfd %d.%d.%d (liblfd %u.%u.%u, ABI %u)\n", LFD_VERSION_MAJOR, LFD_VERSION_MINOR,
+              LFD_VERSION_PATCH, v / 1000000, (v / 1000) % 1000, v % 1000, lfd_abi_version());
+  return 0;
+}
+
+}  // namespace lfd::cli

@@ -1,0 +1,105 @@
+#include "handles.h"
+
+#include <vector>
+
+namespace lfd::cli {
+
+void check(lfd_status status) {
+  if (status == LFD_OK) return;
+  throw Failure(status, lfd_last_error());
+}
+
+Env make_env(const std::string& spec) {
+  lfd_env* env = nullptr;
+  check(lfd_env_create(spec.c_str(), nullptr, &env));
+  return Env(env);
+}
+
+struct lfd_env_info env_info(lfd_env* env) {
+  struct lfd_env_info info = LFD_ENV_INFO_INIT;
+  check(lfd_env_info(env, &info));
+  return info;
+}
+
+struct lfd_dataset_info dataset_info(const lfd_dataset* ds) {
+  struct lfd_dataset_info info = LFD_DATASET_INFO_INIT;
+  check(lfd_dataset_info(ds, &info));
+  return info;
+}
+
+struct lfd_policy_info policy_info(const lfd_policy* policy) {
+  struct lfd_policy_info info = LFD_POLICY_INFO_INIT;
+  check(lfd_policy_info(policy, &info));
+  return info;
+}
+
+Dataset make_dataset_for(lfd_env* env) {
+  const struct lfd_env_info info = env_info(env);
+  lfd_dataset* ds = nullptr;
+  if (info.action_kind == LFD_SPACE_DISCRETE) {
+    check(lfd_dataset_create_discrete(info.obs_dim, info.n_actions, &ds));
+  } else {
+    check(lfd_dataset_create(info.obs_dim, info.act_dim, &ds));
+  }
+  return Dataset(ds);
+}
+
+Dataset load_dataset(const std::string& path) {
+  lfd_dataset* ds = nullptr;
+  check(lfd_dataset_load(path.c_str(), &ds));
+  return Dataset(ds);
+}
+
+Policy load_policy(const std::string& path) {
+  lfd_policy* policy = nullptr;
+  check(lfd_policy_load(path.c_str(), &policy));
+  return Policy(policy);
+}
+
+namespace {
+
+// Both metadata getters copy like lfd_config_get: retry once with the
+// length the library reports when the first buffer is too small.
+template <typename Handle, typename Getter>
+std::optional<std::string> get_string(Handle* handle, const std::string& key, Getter getter) {
+  std::vector<char> buf(256);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    size_t length = 0;
+    const lfd_status status = getter(handle, key.c_str(), buf.data(), buf.size(), &length);
+    if (status == LFD_OK) return std::string(buf.data(), length);
+    if (status == LFD_E_NOT_FOUND) return std::nullopt;
+    if (status == LFD_E_INVALID_ARGUMENT && length + 1 > buf.size()) {
+      buf.resize(length + 1);
+      continue;
+    }
+    check(status);
+  }
+  throw Failure(LFD_E_INTERNAL, "metadata '" + key + "' changed size while being read");
+}
+
+}  // namespace
+
+std::optional<std::string> dataset_metadata(const lfd_dataset* ds, const std::string& key) {
+  return get_string(ds, key, lfd_dataset_get_metadata);
+}
+
+std::optional<std::string> policy_metadata(const lfd_policy* policy, const std::string& key) {
+  return get_string(policy, key, lfd_policy_get_metadata);
+}
+
+Config make_config(const std::vector<std::string>& items) {
+  if (items.empty()) return Config();
+  lfd_config* raw = nullptr;
+  check(lfd_config_create(&raw));
+  Config cfg(raw);
+  for (const std::string& item : items) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw UsageError("--config expects key=value, got '" + item + "'");
+    }
+    check(lfd_config_set(cfg.get(), item.substr(0, eq).c_str(), item.substr(eq + 1).c_str()));
+  }
+  return cfg;
+}
+
+}  // namespace lfd::cli

@@ -1,0 +1,109 @@
+// `lfd train`: fit a learner to demonstration files and save the policy
+// (and optionally a checkpoint to resume from).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "commands.h"
+#include "handles.h"
+#include "progress.h"
+#include "table.h"
+
+namespace lfd::cli {
+
+int run_train(const TrainOptions& o) {
+  if (o.demos.empty() && o.resume.empty()) {
+    throw UsageError("give --demos FILE (or --resume CHECKPOINT)");
+  }
+  if (!o.resume.empty() && !o.config.empty()) {
+    throw UsageError("--config does not apply with --resume (the checkpoint holds the config)");
+  }
+  check_can_write(o.out, o.force);
+  if (!o.checkpoint.empty()) check_can_write(o.checkpoint, o.force);
+
+  Learner learner;
+  if (o.resume.empty()) {
+    Config cfg = make_config(o.config);
+    lfd_learner* raw = nullptr;
+    check(lfd_learner_create(o.algo.c_str(), cfg.get(), &raw));
+    learner.reset(raw);
+  } else {
+    lfd_learner* raw = nullptr;
+    check(lfd_learner_load_checkpoint(o.resume.c_str(), &raw));
+    learner.reset(raw);
+  }
+  uint64_t episodes = 0, steps = 0;
+  for (const std::string& path : o.demos) {
+    Dataset ds = load_dataset(path);
+    const struct lfd_dataset_info info = dataset_info(ds.get());
+    check(lfd_learner_add_demonstrations(learner.get(), ds.get()));
+    episodes += info.episodes;
+    steps += info.steps;
+  }
+  Env env;
+  if (!o.env.empty()) {
+    env = make_env(o.env);
+    check(lfd_learner_set_env(learner.get(), env.get()));
+  }
+
+  ProgressPrinter progress("train " + o.algo);
+  const auto start = std::chrono::steady_clock::now();
+  check(lfd_learner_train(learner.get(), o.steps, &ProgressPrinter::callback, &progress));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.finish();
+  lfd_policy* raw_policy = nullptr;
+  check(lfd_learner_export_policy(learner.get(), &raw_policy));
+  Policy policy(raw_policy);
+  check(lfd_policy_save(policy.get(), o.out.c_str()));
+  if (!o.checkpoint.empty()) {
+    check(lfd_learner_save_checkpoint(learner.get(), o.checkpoint.c_str()));
+  }
+
+  const struct lfd_policy_info pi = policy_info(policy.get());
+  if (!o.demos.empty()) {
+    std::printf("trained %s on %llu episodes (%llu steps) from %zu file(s)\n", pi.algorithm,
+                static_cast<unsigned long long>(episodes), static_cast<unsigned long long>(steps),
+                o.demos.size());
+  } else {
+    std::printf("resumed %s from %s\n", pi.algorithm, o.resume.c_str());
+  }
+  // Progress reports are sampled; the snapshot's metadata, if the learner
+  // writes it, has the final numbers.
+  std::string last;
+  if (auto steps = policy_metadata(policy.get(), "train_steps")) {
+    last = *steps + " steps in total";
+  } else if (progress.done() > 0) {
+    last = format("%llu steps", static_cast<unsigned long long>(progress.done()));
+  }
+  if (!last.empty()) {
+    last += format(", %.1f s", seconds);
+    if (std::isfinite(progress.loss())) last += format(", loss %.4g", progress.loss());
+    if (auto val = policy_metadata(policy.get(), "validation_loss")) {
+      last += ", validation loss " + *val;
+    } else if (std::isfinite(progress.value())) {
+      last += format(", validation loss %.4g", progress.value());
+    }
+    std::printf("%s\n", last.c_str());
+  }
+  std::printf("saved %s (%llu parameters)\n", o.out.c_str(),
+              static_cast<unsigned long long>(pi.num_parameters));
+  if (!o.checkpoint.empty()) std::printf("saved %s (checkpoint)\n", o.checkpoint.c_str());
+
+  if (env && o.eval_episodes > 0) {
+    lfd_eval_result result = LFD_EVAL_RESULT_INIT;
+    {
+      ProgressPrinter eval_progress("eval");
+      check(lfd_evaluate_with_progress(policy.get(), env.get(), o.eval_episodes, o.eval_seed,
+                                       &result, &ProgressPrinter::callback, &eval_progress));
+      eval_progress.complete();
+    }
+    std::printf("eval on %s, %u episodes: return %s, success %s, length %.1f\n",
+                env_info(env.get()).name, result.episodes,
+                mean_std(result.mean_return, result.std_return).c_str(),
+                percent(result.success_rate).c_str(), result.mean_length);
+  }
+  return 0;
+}
+
+}  // namespace lfd::cli

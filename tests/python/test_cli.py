@@ -1,0 +1,205 @@
+"""The `lfd` command-line tool, run as a subprocess."""
+
+import json
+import os
+import pty
+import subprocess
+import tempfile
+import unittest
+
+from _common import CLI
+
+ENV = "builtin:point_reach"
+
+
+def run(*args, cwd=None, timeout=60):
+    return subprocess.run([CLI] + list(args), cwd=cwd, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+@unittest.skipIf(CLI is None or not os.path.exists(CLI), "lfd executable not built")
+class CliTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.addCleanup(self.tmp.cleanup)
+        self.dir = self.tmp.name
+
+    def path(self, name):
+        return os.path.join(self.dir, name)
+
+    def assertOk(self, proc):
+        self.assertEqual(proc.returncode, 0,
+                         "stdout:\n%s\nstderr:\n%s" % (proc.stdout, proc.stderr))
+
+    def test_help_and_version(self):
+        proc = run("--help")
+        self.assertOk(proc)
+        for command in ("quickstart", "demos", "train", "eval", "info", "envs", "version"):
+            self.assertIn(command, proc.stdout)
+        for command in (["quickstart"], ["demos"], ["demos", "record"], ["train"], ["eval"],
+                        ["info"], ["envs"], ["version"]):
+            sub = run(*command, "--help")
+            self.assertOk(sub)
+            self.assertIn("Usage", sub.stdout)
+        proc = run("version")
+        self.assertOk(proc)
+        self.assertRegex(proc.stdout, r"^lfd 1\.\d+\.\d+ \(liblfd 1\.\d+\.\d+, ABI \d+\)")
+
+    def test_bad_command_lines_exit_2(self):
+        for args in ([], ["frobnicate"], ["train", "--bogus"], ["eval", "--episodes", "x"],
+                     ["demos"], ["demos", "record", "--env", ENV],
+                     ["demos", "record", "--env", ENV, "--level", "-5", "-o", "x.lfdd"],
+                     ["train", "--demos", "missing.lfdd", "-o", "p.lfdp"],
+                     ["info"]):
+            proc = run(*args, cwd=self.dir)
+            self.assertEqual(proc.returncode, 2, "%s: %s" % (args, proc.stderr))
+            self.assertTrue(proc.stderr.startswith("lfd: error:"), proc.stderr)
+            self.assertEqual(proc.stdout, "")
+
+    def test_quickstart_prints_the_table(self):
+        proc = run("quickstart", timeout=60)
+        self.assertOk(proc)
+        for row in ("demonstrator level 0", "demonstrator level 1", "learned bc policy"):
+            self.assertIn(row, proc.stdout)
+        self.assertIn("success", proc.stdout)
+        self.assertIn("\u00b1", proc.stdout)
+        self.assertIn("Saved nothing", proc.stdout)
+        self.assertEqual(proc.stderr, "")  # no progress line in a pipe
+
+    def test_quickstart_out_dir(self):
+        out = self.path("qs")
+        proc = run("quickstart", "--episodes", "5", "--eval-episodes", "5", "--steps", "200",
+                   "--out", out)
+        self.assertOk(proc)
+        self.assertTrue(os.path.exists(os.path.join(out, "demos.lfdd")))
+        self.assertTrue(os.path.exists(os.path.join(out, "policy.lfdp")))
+        again = run("quickstart", "--episodes", "5", "--eval-episodes", "5", "--steps", "200",
+                    "--out", out)
+        self.assertEqual(again.returncode, 1)
+        self.assertIn("--force", again.stderr)
+
+    def test_record_info_train_eval_round_trip(self):
+        good, bad = self.path("good.lfdd"), self.path("bad.lfdd")
+        self.assertOk(run("demos", "record", "--env", ENV, "--episodes", "20", "--noise", "0.1",
+                          "--level", "0", "--seed", "1", "-o", good))
+        self.assertOk(run("demos", "record", "--env", ENV, "--episodes", "10", "--noise", "0.6",
+                          "--level", "1", "--seed", "500", "-o", bad))
+        refused = run("demos", "record", "--env", ENV, "--episodes", "2", "-o", good)
+        self.assertEqual(refused.returncode, 1)
+        self.assertIn("LFD_E_IO", refused.stderr)
+        self.assertIn("--force", refused.stderr)
+
+        info = run("info", good)
+        self.assertOk(info)
+        self.assertIn("lfd dataset", info.stdout)
+        self.assertIn("20 (", info.stdout)
+        summary = json.loads(run("info", "--json", good).stdout)
+        self.assertEqual(summary["kind"], "dataset")
+        self.assertEqual(summary["episodes"], 20)
+        self.assertEqual([lv["level"] for lv in summary["levels"]], [0])
+        self.assertEqual(summary["metadata"].get("task"), ENV)
+
+        policy, ckpt = self.path("bc.lfdp"), self.path("bc.lfdc")
+        train = run("train", "--algo", "bc", "--demos", good, "--demos", bad, "--steps", "1000",
+                    "--env", ENV, "--eval-episodes", "5", "-o", policy, "--checkpoint", ckpt)
+        self.assertOk(train)
+        self.assertIn("30 episodes", train.stdout)
+        self.assertTrue(os.path.exists(policy) and os.path.exists(ckpt))
+
+        self.assertEqual(json.loads(run("info", "--json", ckpt).stdout)["kind"], "checkpoint")
+        resumed = run("train", "--resume", ckpt, "--steps", "50", "-o", self.path("more.lfdp"))
+        self.assertOk(resumed)
+        self.assertIn("resumed bc", resumed.stdout)
+
+        pinfo = json.loads(run("info", "--json", policy).stdout)
+        self.assertEqual(pinfo["kind"], "policy")
+        self.assertEqual(pinfo["algorithm"], "bc")
+        self.assertGreater(pinfo["num_parameters"], 0)
+        self.assertIn("lfd policy", run("info", policy).stdout)
+
+        ev = run("eval", "--policy", policy, "--env", ENV, "--episodes", "10", "--seed", "7")
+        self.assertOk(ev)
+        for word in ("return", "success", "length", "\u00b1"):
+            self.assertIn(word, ev.stdout)
+        result = json.loads(run("eval", "--policy", policy, "--env", ENV, "--episodes", "10",
+                                "--seed", "7", "--json").stdout)
+        self.assertEqual(result["episodes"], 10)
+        self.assertGreaterEqual(result["success_rate"], 0.0)
+        self.assertLessEqual(result["success_rate"], 1.0)
+
+    def test_corrupt_file_is_format_error(self):
+        junk = self.path("junk.lfdd")
+        with open(junk, "wb") as f:
+            f.write(os.urandom(300))
+        proc = run("info", junk)
+        self.assertEqual(proc.returncode, 1)
+        self.assertTrue(proc.stderr.startswith("lfd: error: LFD_E_FORMAT: "), proc.stderr)
+        # A real file cut in half is refused too, whichever kind it is.
+        demos = self.path("d.lfdd")
+        self.assertOk(run("demos", "record", "--env", ENV, "--episodes", "3", "-o", demos))
+        with open(demos, "rb") as f:
+            data = f.read()
+        with open(demos, "wb") as f:
+            f.write(data[: len(data) // 2])
+        proc = run("info", demos)
+        self.assertEqual(proc.returncode, 1)
+        self.assertIn("LFD_E_FORMAT", proc.stderr)
+
+    def test_missing_file_and_unknown_env_exit_1(self):
+        proc = run("info", self.path("nope.lfdd"))
+        self.assertEqual(proc.returncode, 1)
+        self.assertIn("LFD_E_IO", proc.stderr)
+        proc = run("demos", "record", "--env", "builtin:no_such_task", "-o", self.path("x.lfdd"))
+        self.assertEqual(proc.returncode, 1)
+        self.assertIn("LFD_E_NOT_FOUND", proc.stderr)
+        self.assertFalse(os.path.exists(self.path("x.lfdd")))
+
+    def test_bad_config_key_is_config_error(self):
+        demos = self.path("d.lfdd")
+        self.assertOk(run("demos", "record", "--env", ENV, "--episodes", "3", "-o", demos))
+        proc = run("train", "--demos", demos, "--config", "no_such_key=1", "-o",
+                   self.path("p.lfdp"))
+        self.assertEqual(proc.returncode, 1)
+        self.assertIn("LFD_E_CONFIG", proc.stderr)
+        self.assertEqual(run("train", "--demos", demos, "--config", "novalue", "-o",
+                             self.path("p.lfdp")).returncode, 2)
+
+    def test_envs_lists_point_reach(self):
+        proc = run("envs")
+        self.assertOk(proc)
+        self.assertIn("builtin:point_reach", proc.stdout)
+
+    def test_progress_only_on_a_terminal(self):
+        demos = self.path("d.lfdd")
+        self.assertOk(run("demos", "record", "--env", ENV, "--episodes", "10", "-o", demos))
+        # Long enough for lfd to report progress (about every 100 ms).
+        args = ["train", "--demos", demos, "--steps", "300", "--config", "patience=1000000",
+                "-o", self.path("p.lfdp")]
+        piped = run(*args)
+        self.assertOk(piped)
+        self.assertEqual(piped.stderr, "")
+        master, slave = pty.openpty()
+        try:
+            proc = subprocess.run([CLI] + args + ["--force"], stdout=subprocess.PIPE,
+                                  stderr=slave, timeout=60)
+        finally:
+            os.close(slave)
+        err = b""
+        while True:
+            try:
+                chunk = os.read(master, 65536)
+            except OSError:  # EIO once the terminal's other end is closed
+                break
+            if not chunk:
+                break
+            err += chunk
+        os.close(master)
+        self.assertEqual(proc.returncode, 0)
+        self.assertIn(b"train bc", err)
+        self.assertIn(b"/300 steps", err)
+        self.assertIn(b"elapsed", err)
+        self.assertIn(b"\r", err)
+
+
+if __name__ == "__main__":
+    unittest.main()
