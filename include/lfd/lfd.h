@@ -262,6 +262,21 @@ LFD_API lfd_status lfd_dataset_get_metadata(const lfd_dataset* ds,
                                             size_t capacity,
                                             size_t* length_out);
 
+/** Name, offset and size of the index-th named observation field (0 <=
+ *  index < num_fields of lfd_dataset_info). name_out receives at most
+ *  LFD_NAME_MAX bytes; any output may be NULL. Errors: LFD_E_INVALID_HANDLE,
+ *  LFD_E_INVALID_ARGUMENT (index out of range). */
+LFD_API lfd_status lfd_dataset_field(const lfd_dataset* ds, uint32_t index,
+                                     char* name_out, uint32_t* offset_out,
+                                     uint32_t* size_out);
+
+/** Copies the index-th metadata key (keys in ascending byte order) like
+ *  lfd_config_get; LFD_E_NOT_FOUND past the last key, so a host lists keys
+ *  by counting up from 0 until it gets LFD_E_NOT_FOUND. */
+LFD_API lfd_status lfd_dataset_metadata_key(const lfd_dataset* ds,
+                                            uint32_t index, char* buf,
+                                            size_t capacity, size_t* length_out);
+
 /** Begins recording an episode of quality `quality_level` (0 = best, larger
  *  = worse, -1 = unknown). Errors: LFD_E_INVALID_HANDLE, LFD_E_STATE (an
  *  episode is already open), LFD_E_INVALID_ARGUMENT (level < -1 or > 1000). */
@@ -449,6 +464,11 @@ LFD_API lfd_status lfd_env_get_state(lfd_env* env, double* state_out);
  *  LFD_E_NUMERIC, LFD_E_CALLBACK. */
 LFD_API lfd_status lfd_env_set_state(lfd_env* env, const double* state,
                                      float* obs_out);
+
+/** Writes a comma-separated list of the built-in task specs (for example
+ *  "builtin:point_reach,builtin:mountain_car,...") into buf like
+ *  lfd_config_get. Errors: LFD_E_INVALID_ARGUMENT (buffer too small). */
+LFD_API lfd_status lfd_env_list(char* buf, size_t capacity, size_t* length_out);
 
 /** Destroys an env (calling the host's destroy callback). NULL is a no-op.
  *  Errors: LFD_E_INVALID_HANDLE, LFD_E_BUSY. */
@@ -652,6 +672,12 @@ LFD_API lfd_status lfd_policy_get_metadata(const lfd_policy* policy,
                                            const char* key, char* buf,
                                            size_t capacity, size_t* length_out);
 
+/** Copies the index-th metadata key of the snapshot (ascending order) like
+ *  lfd_config_get; LFD_E_NOT_FOUND past the last key. */
+LFD_API lfd_status lfd_policy_metadata_key(const lfd_policy* policy,
+                                           uint32_t index, char* buf,
+                                           size_t capacity, size_t* length_out);
+
 /** Destroys a policy. NULL is a no-op. Must not race with lfd_policy_act.
  *  Errors: LFD_E_INVALID_HANDLE, LFD_E_BUSY (an act call is running). */
 LFD_API lfd_status lfd_policy_destroy(lfd_policy* policy);
@@ -758,6 +784,10 @@ typedef struct lfd_api {
   lfd_status (*policy_destroy)(lfd_policy*);
   lfd_status (*evaluate)(const lfd_policy*, lfd_env*, uint32_t, uint64_t, lfd_eval_result*);
   lfd_status (*evaluate_with_progress)(const lfd_policy*, lfd_env*, uint32_t, uint64_t, lfd_eval_result*, lfd_progress_fn, void*);
+  lfd_status (*dataset_field)(const lfd_dataset*, uint32_t, char*, uint32_t*, uint32_t*);
+  lfd_status (*dataset_metadata_key)(const lfd_dataset*, uint32_t, char*, size_t, size_t*);
+  lfd_status (*env_list)(char*, size_t, size_t*);
+  lfd_status (*policy_metadata_key)(const lfd_policy*, uint32_t, char*, size_t, size_t*);
   /* ---- end of version 1 ---- */
 } lfd_api;
 

@@ -97,6 +97,27 @@ LFD_API lfd_status lfd_dataset_get_metadata(const lfd_dataset* ds, const char* k
   });
 }
 
+LFD_API lfd_status lfd_dataset_field(const lfd_dataset* ds, uint32_t index, char* name_out,
+                                     uint32_t* offset_out, uint32_t* size_out) {
+  return guard("lfd_dataset_field", [&] {
+    auto h = dataset_ro(ds);
+    const auto& fields = h->fields();
+    if (index >= fields.size())
+      fail(LFD_E_INVALID_ARGUMENT, "index is %u; the dataset has %zu fields", index, fields.size());
+    if (name_out) std::snprintf(name_out, LFD_NAME_MAX, "%s", fields[index].name.c_str());
+    if (offset_out) *offset_out = fields[index].offset;
+    if (size_out) *size_out = fields[index].size;
+  });
+}
+
+LFD_API lfd_status lfd_dataset_metadata_key(const lfd_dataset* ds, uint32_t index, char* buf,
+                                            size_t capacity, size_t* length_out) {
+  return guard("lfd_dataset_metadata_key", [&] {
+    auto h = dataset_ro(ds);
+    copy_string_out(nth_key(h->metadata(), index), buf, capacity, length_out);
+  });
+}
+
 LFD_API lfd_status lfd_dataset_begin_episode(lfd_dataset* ds, int32_t quality_level) {
   return guard("lfd_dataset_begin_episode", [&] { dataset_rw(ds)->begin_episode(quality_level); });
 }

@@ -165,6 +165,14 @@ LFD_API lfd_status lfd_env_set_state(lfd_env* env, const double* state, float* o
   });
 }
 
+LFD_API lfd_status lfd_env_list(char* buf, size_t capacity, size_t* length_out) {
+  return guard("lfd_env_list", [&] {
+    std::string names;
+    for (const auto& n : builtin_env_names()) names += (names.empty() ? "" : ",") + n;
+    copy_string_out(names, buf, capacity, length_out);
+  });
+}
+
 LFD_API lfd_status lfd_env_destroy(lfd_env* env) {
   return guard("lfd_env_destroy", [&] {
     destroy(reinterpret_cast<uintptr_t>(env), Kind::kEnv, "env");

@@ -124,6 +124,14 @@ LFD_API lfd_status lfd_policy_get_metadata(const lfd_policy* policy, const char*
   });
 }
 
+LFD_API lfd_status lfd_policy_metadata_key(const lfd_policy* policy, uint32_t index, char* buf,
+                                           size_t capacity, size_t* length_out) {
+  return guard("lfd_policy_metadata_key", [&] {
+    auto h = policy_ro(policy);
+    copy_string_out(nth_key(h->policy->snapshot().metadata, index), buf, capacity, length_out);
+  });
+}
+
 LFD_API lfd_status lfd_policy_destroy(lfd_policy* policy) {
   return guard("lfd_policy_destroy", [&] {
     destroy(reinterpret_cast<uintptr_t>(policy), Kind::kPolicy, "policy");

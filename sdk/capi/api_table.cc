@@ -69,14 +69,18 @@ const lfd_api kApiV1 = {
     lfd_policy_destroy,
     lfd_evaluate,
     lfd_evaluate_with_progress,
+    lfd_dataset_field,
+    lfd_dataset_metadata_key,
+    lfd_env_list,
+    lfd_policy_metadata_key,
 };
 
 // The v1 table never changes: new calls are appended after
-// evaluate_with_progress, and these offsets stay as they are.
+// policy_metadata_key, and these offsets stay as they are.
 static_assert(offsetof(lfd_api, version) == 8, "lfd_api v1 layout changed");
-static_assert(offsetof(lfd_api, evaluate_with_progress) == 8 + 60 * sizeof(void*),
+static_assert(offsetof(lfd_api, policy_metadata_key) == 8 + 64 * sizeof(void*),
               "lfd_api v1 layout changed");
-static_assert(sizeof(lfd_api) == 8 + 61 * sizeof(void*), "lfd_api v1 size changed");
+static_assert(sizeof(lfd_api) == 8 + 65 * sizeof(void*), "lfd_api v1 size changed");
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstring>
+#include <iterator>
 #include <new>
 #include <string>
 
@@ -62,6 +63,15 @@ inline void require_struct(const void* p, uint32_t struct_size, size_t v1_size,
 
 // Copies `s` into a caller buffer per the lfd_config_get convention.
 void copy_string_out(const std::string& s, char* buf, size_t capacity, size_t* length_out);
+
+// The index-th key of a map (LFD_E_NOT_FOUND past the end).
+template <typename Map>
+const std::string& nth_key(const Map& m, uint32_t index) {
+  if (index >= m.size()) fail(LFD_E_NOT_FOUND, "index %u is past the last of %zu keys", index, m.size());
+  auto it = m.begin();
+  std::advance(it, index);
+  return it->first;
+}
 
 // Typed lookups of handles.
 template <typename T>

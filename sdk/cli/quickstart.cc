@@ -90,27 +90,43 @@ int run_quickstart(const QuickstartOptions& o) {
   record_level(env.get(), expert.get(), o.eval_episodes, eval_seed, 0, 0.0f, "expert");
   const lfd_level_info expert_info = find_level(expert.get(), 0);
 
-  // Behavior cloning on both levels together, as a naive learner would.
-  Config cfg = make_config({"seed=" + std::to_string(o.seed)});
-  lfd_learner* raw_learner = nullptr;
-  check(lfd_learner_create("bc", cfg.get(), &raw_learner));
-  Learner learner(raw_learner);
-  check(lfd_learner_add_demonstrations(learner.get(), demos.get()));
-  check(lfd_learner_set_env(learner.get(), env.get()));
-  {
-    ProgressPrinter progress("train bc");
-    check(lfd_learner_train(learner.get(), o.steps, &ProgressPrinter::callback, &progress));
-  }
-  lfd_policy* raw_policy = nullptr;
-  check(lfd_learner_export_policy(learner.get(), &raw_policy));
-  Policy policy(raw_policy);
-  lfd_eval_result result = LFD_EVAL_RESULT_INIT;
-  {
-    ProgressPrinter progress("eval bc");
-    check(lfd_evaluate_with_progress(policy.get(), env.get(), o.eval_episodes, eval_seed, &result,
-                                     &ProgressPrinter::callback, &progress));
-    progress.complete();
-  }
+  // Behavior cloning on both levels together, as a naive learner would, and
+  // W-BC: the same with the worse level down-weighted by its quality label.
+  struct Trained {
+    lfd_eval_result result = LFD_EVAL_RESULT_INIT;
+    std::string steps;
+  };
+  auto train_and_eval = [&](const std::string& label, const std::string& extra) {
+    std::vector<std::string> pairs = {"seed=" + std::to_string(o.seed), "batch_size=64"};
+    if (!extra.empty()) pairs.push_back(extra);
+    Config cfg = make_config(pairs);
+    lfd_learner* raw_learner = nullptr;
+    check(lfd_learner_create("bc", cfg.get(), &raw_learner));
+    Learner learner(raw_learner);
+    check(lfd_learner_add_demonstrations(learner.get(), demos.get()));
+    check(lfd_learner_set_env(learner.get(), env.get()));
+    {
+      ProgressPrinter progress("train " + label);
+      check(lfd_learner_train(learner.get(), o.steps, &ProgressPrinter::callback, &progress));
+    }
+    lfd_policy* raw_policy = nullptr;
+    check(lfd_learner_export_policy(learner.get(), &raw_policy));
+    Policy trained_policy(raw_policy);
+    Trained t;
+    {
+      ProgressPrinter progress("eval " + label);
+      check(lfd_evaluate_with_progress(trained_policy.get(), env.get(), o.eval_episodes,
+                                       eval_seed, &t.result, &ProgressPrinter::callback,
+                                       &progress));
+      progress.complete();
+    }
+    t.steps = policy_metadata(trained_policy.get(), "train_steps").value_or("?");
+    return std::make_pair(t, std::move(trained_policy));
+  };
+  auto bc = train_and_eval("bc", "");
+  auto wbc = train_and_eval("w-bc", "level_weights=1,0.05");
+  const lfd_eval_result& result = bc.first.result;
+  Policy& policy = wbc.second;
 
   Table table({"", "noise", "episodes", "success", "return (mean \u00b1 std)", "length"});
   auto level_row = [&table](const std::string& name, float noise, const lfd_level_info& li) {
@@ -121,18 +137,21 @@ int run_quickstart(const QuickstartOptions& o) {
   level_row("demonstrator level 0", o.noise_good, level0);
   level_row("demonstrator level 1", o.noise_bad, level1);
   level_row("scripted expert", 0.0f, expert_info);
-  table.add_row({"learned bc policy", "-", std::to_string(result.episodes),
+  table.add_row({"learned: bc", "-", std::to_string(result.episodes),
                  percent(result.success_rate), mean_std(result.mean_return, result.std_return),
                  format("%.1f", result.mean_length)});
+  const lfd_eval_result& wr = wbc.first.result;
+  table.add_row({"learned: w-bc", "-", std::to_string(wr.episodes), percent(wr.success_rate),
+                 mean_std(wr.mean_return, wr.std_return), format("%.1f", wr.mean_length)});
   std::printf("%s\n", table.render("  ").c_str());
   // Progress reports are sampled; the snapshot's metadata has the final count.
-  const std::string steps = policy_metadata(policy.get(), "train_steps").value_or("?");
-  const auto val = policy_metadata(policy.get(), "validation_loss");
-  std::printf("  bc: %s gradient steps%s on all %llu demonstrations of both levels\n",
-              steps.c_str(), val ? (", validation loss " + *val).c_str() : "",
+  std::printf("  bc: %s gradient steps on all %llu demonstrations of both levels, weighted alike\n",
+              bc.first.steps.c_str(),
               static_cast<unsigned long long>(level0.episodes + level1.episodes));
+  std::printf("  w-bc: %s gradient steps, level 1 weighted 0.05 (bc's level_weights=1,0.05)\n",
+              wbc.first.steps.c_str());
   std::printf(
-      "  demonstrator rows: the recorded dataset; expert and bc rows: %u evaluation "
+      "  demonstrator rows: the recorded dataset; expert and learned rows: %u evaluation "
       "episodes, seeds %llu..%llu\n",
       o.eval_episodes, static_cast<unsigned long long>(eval_seed),
       static_cast<unsigned long long>(eval_seed + o.eval_episodes - 1));
@@ -143,7 +162,7 @@ int run_quickstart(const QuickstartOptions& o) {
     make_directory(o.out);
     check(lfd_dataset_save(demos.get(), demos_path.c_str()));
     check(lfd_policy_save(policy.get(), policy_path.c_str()));
-    std::printf("\nSaved %s (demonstrations) and %s (policy).\n", demos_path.c_str(),
+    std::printf("\nSaved %s (demonstrations) and %s (the w-bc policy).\n", demos_path.c_str(),
                 policy_path.c_str());
     std::printf("Try: lfd info %s; lfd eval --policy %s --env %s\n", demos_path.c_str(),
                 policy_path.c_str(), ei.name);

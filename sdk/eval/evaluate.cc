@@ -45,6 +45,7 @@ EvalResult evaluate(const Policy& policy, Env& env, uint32_t episodes, uint64_t 
     if (flags & LFD_END_SUCCESS) successes += 1;
     if (progress) progress->report(ep + 1, NAN, sum / (ep + 1));
   }
+  if (progress) progress->report(episodes, NAN, sum / episodes, true);
   EvalResult r;
   r.episodes = episodes;
   r.mean_return = sum / episodes;
@@ -147,7 +148,7 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
       if (ds.has_open_episode()) ds.discard_episode();
       throw;
     }
-    if (progress) progress->report(kept, NAN, NAN);
+    if (progress) progress->report(kept, NAN, NAN, kept == opt.episodes);
   }
 }
 

@@ -59,7 +59,7 @@ class CliTest(unittest.TestCase):
     def test_quickstart_prints_the_table(self):
         proc = run("quickstart", timeout=60)
         self.assertOk(proc)
-        for row in ("demonstrator level 0", "demonstrator level 1", "learned bc policy"):
+        for row in ("demonstrator level 0", "demonstrator level 1", "learned: bc", "learned: w-bc"):
             self.assertIn(row, proc.stdout)
         self.assertIn("success", proc.stdout)
         self.assertIn("\u00b1", proc.stdout)
