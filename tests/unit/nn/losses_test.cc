@@ -1,0 +1,81 @@
+#include "nn/losses.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "fd_check.h"
+
+namespace lfd::nn {
+namespace {
+
+using testing::fd_rel_error;
+using testing::fd_rel_error_of_wrong;
+using testing::kFdTol;
+using testing::random_matrix;
+
+TEST(MseLoss, ValueIsMeanOverDimsAndBatch) {
+  Matrix p(2, 2), t(2, 2);
+  p << 1, 2, 3, 4;
+  t << 0, 0, 0, 0;
+  // Samples (1,3) and (2,4): l = (1+9)/2 = 5 and (4+16)/2 = 10.
+  EXPECT_FLOAT_EQ(mse_loss(p, t, nullptr, nullptr), 7.5f);
+  Vector w(2);
+  w << 3, 1;
+  EXPECT_FLOAT_EQ(mse_loss(p, t, &w, nullptr), (3 * 5.0f + 10.0f) / 4.0f);
+  Matrix g;
+  mse_loss(p, t, nullptr, &g);
+  EXPECT_FLOAT_EQ(g(1, 0), 2.0f * 3.0f / 2.0f / 2.0f);
+}
+
+TEST(MseLoss, GradientMatchesFiniteDifferences) {
+  Rng rng(1);
+  Matrix p = random_matrix(3, 5, rng);
+  const Matrix t = random_matrix(3, 5, rng);
+  Vector w(5);
+  w << 0.5f, 2.0f, 0.0f, 1.0f, 3.0f;
+  const Vector* no_weights = nullptr;
+  for (const Vector* wp : {no_weights, static_cast<const Vector*>(&w)}) {
+    Matrix g;
+    mse_loss(p, t, wp, &g);
+    auto f = [&] { return static_cast<double>(mse_loss(p, t, wp, nullptr)); };
+    EXPECT_LT(fd_rel_error(p.data(), p.size(), f, g.data()), kFdTol);
+    EXPECT_GT(fd_rel_error_of_wrong(p.data(), p.size(), f, g.data()), kFdTol);
+  }
+  // A zero-weight sample gets no gradient.
+  Matrix g;
+  mse_loss(p, t, &w, &g);
+  EXPECT_EQ(g.col(2).cwiseAbs().maxCoeff(), 0.0f);
+}
+
+TEST(MseLoss, UniformWeightsEqualNoWeights) {
+  Rng rng(2);
+  const Matrix p = random_matrix(2, 4, rng), t = random_matrix(2, 4, rng);
+  const Vector w = Vector::Constant(4, 2.5f);
+  Matrix g1, g2;
+  EXPECT_NEAR(mse_loss(p, t, nullptr, &g1), mse_loss(p, t, &w, &g2), 1e-6);
+  EXPECT_LT((g1 - g2).cwiseAbs().maxCoeff(), 1e-6f);
+}
+
+TEST(SampleScale, RejectsBadWeights) {
+  auto code_of = [](const Vector& w, Eigen::Index b) {
+    try {
+      sample_scale(&w, b, "test");
+    } catch (const Error& e) {
+      return e.code();
+    }
+    return LFD_OK;
+  };
+  EXPECT_EQ(code_of(Vector::Ones(3), 4), LFD_E_DIMENSION);
+  EXPECT_EQ(code_of(Vector::Zero(3), 3), LFD_E_INVALID_ARGUMENT);
+  EXPECT_EQ(code_of(-Vector::Ones(3), 3), LFD_E_INVALID_ARGUMENT);
+  EXPECT_EQ(code_of(Vector::Ones(3), 3), LFD_OK);
+  try {
+    mse_loss(Matrix::Zero(2, 3), Matrix::Zero(3, 2), nullptr, nullptr);
+    FAIL() << "shape mismatch accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), LFD_E_DIMENSION);
+  }
+}
+
+}  // namespace
+}  // namespace lfd::nn
