@@ -50,13 +50,16 @@ endif()
 # ---- Schemas: generated at build time with the system flatc, never committed.
 set(LFD_GEN_DIR ${CMAKE_BINARY_DIR}/generated)
 set(LFD_SCHEMA_HEADERS)
+# policy.fbs includes dataset.fbs and checkpoint.fbs both: any change regenerates all.
+set(LFD_SCHEMAS ${CMAKE_SOURCE_DIR}/schemas/dataset.fbs ${CMAKE_SOURCE_DIR}/schemas/policy.fbs
+                ${CMAKE_SOURCE_DIR}/schemas/checkpoint.fbs)
 foreach(schema dataset policy checkpoint)
   set(out ${LFD_GEN_DIR}/schemas/${schema}_generated.h)
   add_custom_command(
     OUTPUT ${out}
     COMMAND ${LFD_FLATC} --cpp --scoped-enums -o ${LFD_GEN_DIR}/schemas
             -I ${CMAKE_SOURCE_DIR}/schemas ${CMAKE_SOURCE_DIR}/schemas/${schema}.fbs
-    DEPENDS ${CMAKE_SOURCE_DIR}/schemas/${schema}.fbs
+    DEPENDS ${LFD_SCHEMAS}
     COMMENT "flatc ${schema}.fbs")
   list(APPEND LFD_SCHEMA_HEADERS ${out})
 endforeach()

@@ -1,0 +1,185 @@
+#include "data/atomic_file.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include "core/error.h"
+
+namespace lfd {
+namespace {
+
+std::atomic<int64_t> g_fault_after{-1};
+std::atomic<int> g_fault_errno{0};
+std::atomic<uint64_t> g_temp_counter{0};
+
+std::string dir_of(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+std::string base_of(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+// Writes everything or returns false with errno set.
+bool write_all(int fd, const uint8_t* p, size_t n) {
+  const int64_t fault_after = g_fault_after.load();
+  size_t written = 0;
+  while (written < n) {
+    size_t chunk = n - written;
+    if (fault_after >= 0) {
+      if (static_cast<int64_t>(written) >= fault_after) {
+        errno = g_fault_errno.load();
+        return false;
+      }
+      const size_t left = static_cast<size_t>(fault_after - static_cast<int64_t>(written));
+      if (chunk > left) chunk = left;
+    }
+    const ssize_t w = ::write(fd, p + written, chunk);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    if (w == 0) {
+      errno = EIO;
+      return false;
+    }
+    written += static_cast<size_t>(w);
+  }
+  return true;
+}
+
+int open_unique_temp(const std::string& dir, const std::string& base, std::string* tmp_path) {
+  for (int attempt = 0; attempt < 16; ++attempt) {
+    timespec ts{};
+    clock_gettime(CLOCK_REALTIME, &ts);
+    const uint64_t stamp = (static_cast<uint64_t>(ts.tv_sec) << 30) ^
+                           static_cast<uint64_t>(ts.tv_nsec) ^ (g_temp_counter.fetch_add(1) << 40);
+    // The base name is cut so that the temporary name stays below NAME_MAX.
+    *tmp_path = strformat("%s/.%s.tmp-%ld-%016llx", dir.c_str(), base.substr(0, 200).c_str(),
+                          static_cast<long>(getpid()), static_cast<unsigned long long>(stamp));
+    // 0666 & ~umask, like any other file the host creates.
+    const int fd = ::open(tmp_path->c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0 || errno != EEXIST) return fd;
+  }
+  errno = EEXIST;
+  return -1;
+}
+
+}  // namespace
+
+namespace testing {
+void set_write_fault(int64_t fail_after_bytes, int err) {
+  g_fault_errno.store(err);
+  g_fault_after.store(fail_after_bytes < 0 ? -1 : fail_after_bytes);
+}
+}  // namespace testing
+
+void write_file_atomic(const std::string& path, const void* data, size_t size) {
+  if (path.empty()) fail(LFD_E_INVALID_ARGUMENT, "file path is empty");
+  if (path.back() == '/')
+    fail(LFD_E_INVALID_ARGUMENT, "file path '%s' names a directory", path.c_str());
+  if (data == nullptr && size != 0) fail(LFD_E_INVALID_ARGUMENT, "data to write is NULL");
+  const std::string dir = dir_of(path);
+  std::string tmp;
+  const int fd = open_unique_temp(dir, base_of(path), &tmp);
+  if (fd < 0) {
+    const int e = errno;
+    fail(LFD_E_IO, "cannot write '%s': cannot create a temporary file in '%s': %s", path.c_str(),
+         dir.c_str(), std::strerror(e));
+  }
+  // A replaced file keeps its permission bits.
+  struct stat old_st {};
+  if (::stat(path.c_str(), &old_st) == 0 && S_ISREG(old_st.st_mode))
+    (void)::fchmod(fd, old_st.st_mode & 07777);
+  const char* step = nullptr;
+  if (!write_all(fd, static_cast<const uint8_t*>(data), size)) {
+    step = "write";
+  } else if (::fsync(fd) != 0) {
+    step = "fsync";
+  }
+  int e = errno;
+  if (::close(fd) != 0 && step == nullptr) {
+    step = "close";
+    e = errno;
+  }
+  if (step == nullptr && ::rename(tmp.c_str(), path.c_str()) != 0) {
+    step = "rename";
+    e = errno;
+  }
+  if (step != nullptr) {
+    ::unlink(tmp.c_str());
+    fail(LFD_E_IO, "cannot write '%s' (%s failed): %s; the previous file is unchanged",
+         path.c_str(), step, std::strerror(e));
+  }
+  // The new file is in place; make the rename itself durable. Some file
+  // systems refuse fsync on a directory (EINVAL): nothing more can be done.
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    const int r = ::fsync(dfd);
+    e = errno;
+    ::close(dfd);
+    if (r != 0 && e != EINVAL && e != EROFS)
+      fail(LFD_E_IO, "wrote '%s' but could not fsync directory '%s': %s", path.c_str(), dir.c_str(),
+           std::strerror(e));
+  }
+}
+
+std::vector<uint8_t> read_file(const std::string& path) {
+  if (path.empty()) fail(LFD_E_INVALID_ARGUMENT, "file path is empty");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const int e = errno;
+    fail(LFD_E_IO, "cannot open '%s': %s", path.c_str(), std::strerror(e));
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const int e = errno;
+    ::close(fd);
+    fail(LFD_E_IO, "cannot stat '%s': %s", path.c_str(), std::strerror(e));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    fail(LFD_E_IO, "cannot read '%s': not a regular file", path.c_str());
+  }
+  const uint64_t size = static_cast<uint64_t>(st.st_size);
+  if (size > kMaxFileBytes) {
+    ::close(fd);
+    fail(LFD_E_FORMAT, "'%s' has %llu bytes; an lfd file (or shard) has at most %llu", path.c_str(),
+         static_cast<unsigned long long>(size), static_cast<unsigned long long>(kMaxFileBytes));
+  }
+  std::vector<uint8_t> out;
+  try {
+    out.resize(static_cast<size_t>(size));
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  size_t got = 0;
+  while (got < out.size()) {
+    const ssize_t r = ::read(fd, out.data() + got, out.size() - got);
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      const int e = errno;
+      ::close(fd);
+      fail(LFD_E_IO, "cannot read '%s': %s", path.c_str(), std::strerror(e));
+    }
+    if (r == 0) break;  // shrank while reading: the envelope check reports it
+    got += static_cast<size_t>(r);
+  }
+  ::close(fd);
+  out.resize(got);
+  return out;
+}
+
+}  // namespace lfd
