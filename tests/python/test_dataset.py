@@ -167,3 +167,17 @@ class DatasetTest(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class ListingTest(unittest.TestCase):
+    def test_fields_metadata_and_envs(self):
+        import lfd
+        self.assertIn("builtin:point_reach", lfd.envs())
+        env = lfd.Env("builtin:point_reach")
+        ds = lfd.Dataset(6, 2)
+        lfd.record(env, ds, episodes=1)
+        ds.set_metadata("zzz", "last")
+        self.assertEqual([f[0] for f in ds.fields()], ["position", "velocity", "goal"])
+        md = ds.metadata()
+        self.assertEqual(md["zzz"], "last")
+        self.assertEqual(md["task"], "builtin:point_reach")

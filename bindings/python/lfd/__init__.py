@@ -17,7 +17,7 @@ from ._native import (
 from ._arrays import HAVE_NUMPY
 from .config import Config
 from .dataset import Dataset
-from .env import Env
+from .env import Env, envs
 from .evaluation import evaluate, record
 from .info import (DatasetInfo, EnvInfo, EpisodeInfo, EvalResult, LevelInfo, PolicyInfo,
                    Progress, TrainReport)
@@ -48,7 +48,7 @@ def library_path():
 
 __all__ = [
     "LFDError", "Config", "Dataset", "Env", "Learner", "Policy", "evaluate", "record",
-    "learners", "version", "version_string", "abi_version", "library_path", "status_name",
+    "learners", "envs", "version", "version_string", "abi_version", "library_path", "status_name",
     "DatasetInfo", "EnvInfo", "EpisodeInfo", "EvalResult", "LevelInfo", "PolicyInfo",
     "Progress", "TrainReport", "HAVE_NUMPY", "set_log_callback",
 ]

@@ -174,6 +174,8 @@ PROTOTYPES = {
     "lfd_dataset_set_field": (_S, [c_handle, _cp, u32, u32]),
     "lfd_dataset_set_metadata": (_S, [c_handle, _cp, _cp]),
     "lfd_dataset_get_metadata": (_S, [c_handle, _cp, ctypes.c_char_p, _sz, c_size_t_p]),
+    "lfd_dataset_field": (_S, [c_handle, u32, ctypes.c_char_p, c_uint32_p, c_uint32_p]),
+    "lfd_dataset_metadata_key": (_S, [c_handle, u32, ctypes.c_char_p, _sz, c_size_t_p]),
     "lfd_dataset_begin_episode": (_S, [c_handle, i32]),
     "lfd_dataset_add_step": (_S, [c_handle, c_float_p, c_float_p, ctypes.c_float]),
     "lfd_dataset_end_episode": (_S, [c_handle, c_float_p, u32]),
@@ -197,6 +199,7 @@ PROTOTYPES = {
     "lfd_env_expert_act": (_S, [c_handle, c_float_p, c_float_p]),
     "lfd_env_get_state": (_S, [c_handle, c_double_p]),
     "lfd_env_set_state": (_S, [c_handle, c_double_p, c_float_p]),
+    "lfd_env_list": (_S, [ctypes.c_char_p, _sz, c_size_t_p]),
     "lfd_env_destroy": (_S, [c_handle]),
     "lfd_record": (_S, [c_handle, c_handle, ctypes.POINTER(RecordOptionsStruct), c_handle,
                         PROGRESS_FN, _vp]),
@@ -218,6 +221,7 @@ PROTOTYPES = {
     "lfd_policy_act_batch": (_S, [c_handle, u32, c_float_p, c_float_p]),
     "lfd_policy_info": (_S, [c_handle, ctypes.POINTER(PolicyInfoStruct)]),
     "lfd_policy_get_metadata": (_S, [c_handle, _cp, ctypes.c_char_p, _sz, c_size_t_p]),
+    "lfd_policy_metadata_key": (_S, [c_handle, u32, ctypes.c_char_p, _sz, c_size_t_p]),
     "lfd_policy_destroy": (_S, [c_handle]),
     "lfd_evaluate": (_S, [c_handle, c_handle, u32, u64, ctypes.POINTER(EvalResultStruct)]),
     "lfd_evaluate_with_progress": (_S, [c_handle, c_handle, u32, u64,
@@ -314,6 +318,18 @@ def encode(text, what):
     if not isinstance(text, str):
         fail(E_INVALID_ARGUMENT, "%s must be a str, got %s" % (what, type(text).__name__))
     return text.encode("utf-8")
+
+
+def list_keys(getter, handle):
+    """All keys of a getter(handle, index, buf, capacity, length) that
+    answers LFD_E_NOT_FOUND past the last one, in the library's order."""
+    keys = []
+    while True:
+        index = len(keys)
+        key = get_string(lambda h, buf, cap, size: getter(h, index, buf, cap, size), handle, None)
+        if key is None:
+            return keys
+        keys.append(key)
 
 
 def get_string(getter, handle, key):

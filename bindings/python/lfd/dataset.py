@@ -69,6 +69,21 @@ class Dataset(Handle):
         value = N.get_string(N.lib.lfd_dataset_get_metadata, self._h, key)
         return default if value is None else value
 
+    def metadata(self):
+        """Every metadata key/value, as a dict."""
+        return {k: self.get_metadata(k) for k in N.list_keys(N.lib.lfd_dataset_metadata_key, self._h)}
+
+    def fields(self):
+        """Named observation fields as (name, offset, size) tuples."""
+        out = []
+        for i in range(self.info().num_fields):
+            name = ctypes.create_string_buffer(N.NAME_MAX)
+            offset, size = ctypes.c_uint32(), ctypes.c_uint32()
+            N.check(N.lib.lfd_dataset_field(self._h, i, name, ctypes.byref(offset),
+                                            ctypes.byref(size)))
+            out.append((name.value.decode(), offset.value, size.value))
+        return out
+
     def begin_episode(self, quality_level=0):
         """Opens an episode (quality 0 = best, larger = worse, -1 unknown)."""
         N.check(N.lib.lfd_dataset_begin_episode(self._h, quality_level))

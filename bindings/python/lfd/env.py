@@ -30,6 +30,12 @@ def check_with_callbacks(status, *envs):
         raise e from error
 
 
+def envs():
+    """Specs of the built-in tasks, e.g. ["builtin:point_reach", ...]."""
+    text = N.get_string(N.lib.lfd_env_list, None, None) or ""
+    return [name for name in text.split(",") if name]
+
+
 class Env(Handle):
     """Env(spec, config=None): e.g. Env("builtin:point_reach") or
     Env("builtin:mountain_car?actions=continuous"). config may be a Config,

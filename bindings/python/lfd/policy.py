@@ -81,6 +81,10 @@ class Policy(Handle):
         value = N.get_string(N.lib.lfd_policy_get_metadata, self._h, key)
         return default if value is None else value
 
+    def metadata(self):
+        """Every metadata key/value of the snapshot, as a dict."""
+        return {k: self.get_metadata(k) for k in N.list_keys(N.lib.lfd_policy_metadata_key, self._h)}
+
     def __repr__(self):
         if self.closed:
             return "<lfd.Policy closed>"
