@@ -9,20 +9,37 @@ namespace lfd::cli {
 
 namespace {
 
-// The API has no listing call yet, so the built-in tasks are named here.
-const char* const kBuiltinSpecs[] = {
-    "builtin:point_reach",
-    "builtin:mountain_car",
-    "builtin:mountain_car?actions=continuous",
-    "builtin:pendulum",
-};
+// The built-in task specs from lfd_env_list, plus the non-default variants
+// worth showing on their own line.
+std::vector<std::string> builtin_specs() {
+  std::vector<char> buf(4096);
+  size_t len = 0;
+  lfd_status s = lfd_env_list(buf.data(), buf.size(), &len);
+  if (s == LFD_E_INVALID_ARGUMENT && len + 1 > buf.size()) {
+    buf.resize(len + 1);
+    s = lfd_env_list(buf.data(), buf.size(), &len);
+  }
+  check(s);
+  std::vector<std::string> specs;
+  const std::string text(buf.data(), len);
+  size_t i = 0;
+  while (i < text.size()) {
+    size_t j = text.find(',', i);
+    if (j == std::string::npos) j = text.size();
+    specs.push_back(text.substr(i, j - i));
+    if (specs.back() == "builtin:mountain_car") specs.push_back("builtin:mountain_car?actions=continuous");
+    i = j + 1;
+  }
+  return specs;
+}
 
 }  // namespace
 
 int run_envs() {
   Table table({"spec", "obs", "action", "horizon", "expert", "fields"});
   int available = 0;
-  for (const char* spec : kBuiltinSpecs) {
+  for (const std::string& spec_text : builtin_specs()) {
+    const char* spec = spec_text.c_str();
     lfd_env* raw = nullptr;
     const lfd_status status = lfd_env_create(spec, nullptr, &raw);
     if (status != LFD_OK) {

@@ -12,13 +12,25 @@ namespace lfd::cli {
 
 namespace {
 
-// The API looks metadata up by key and cannot list keys yet, so info shows
-// the keys lfd's own tools write.
-const char* const kDatasetKeys[] = {"task",  "env",    "generator", "seed",
-                                    "noise", "source", "created",   "sdk_version"};
-const char* const kPolicyKeys[] = {"config",      "dataset_digest",  "sdk_version",
-                                   "train_steps", "validation_loss", "task",
-                                   "env",         "created",         "seed"};
+// Every metadata key of an object, read with a lfd_*_metadata_key call,
+// which answers LFD_E_NOT_FOUND past the last key.
+template <typename H>
+std::vector<std::string> metadata_keys(
+    H* h, lfd_status (*key_at)(H*, uint32_t, char*, size_t, size_t*)) {
+  std::vector<std::string> keys;
+  for (uint32_t i = 0;; ++i) {
+    std::vector<char> buf(256);
+    size_t len = 0;
+    lfd_status s = key_at(h, i, buf.data(), buf.size(), &len);
+    if (s == LFD_E_INVALID_ARGUMENT && len + 1 > buf.size()) {
+      buf.resize(len + 1);
+      s = key_at(h, i, buf.data(), buf.size(), &len);
+    }
+    if (s == LFD_E_NOT_FOUND) return keys;
+    check(s);
+    keys.emplace_back(buf.data(), len);
+  }
+}
 
 const char* act_kind_name(uint32_t kind) {
   switch (kind) {
@@ -41,7 +53,7 @@ int print_dataset(const std::string& path, const lfd_dataset* ds, bool json) {
     check(lfd_dataset_level_info(ds, i, &levels[i]));
   }
   std::vector<std::pair<std::string, std::string>> meta;
-  for (const char* key : kDatasetKeys) {
+  for (const std::string& key : metadata_keys(ds, &lfd_dataset_metadata_key)) {
     if (auto value = dataset_metadata(ds, key)) meta.emplace_back(key, *value);
   }
   if (json) {
@@ -100,7 +112,7 @@ int print_dataset(const std::string& path, const lfd_dataset* ds, bool json) {
 int print_policy(const std::string& path, const lfd_policy* policy, bool json) {
   const struct lfd_policy_info info = policy_info(policy);
   std::vector<std::pair<std::string, std::string>> meta;
-  for (const char* key : kPolicyKeys) {
+  for (const std::string& key : metadata_keys(policy, &lfd_policy_metadata_key)) {
     if (auto value = policy_metadata(policy, key)) meta.emplace_back(key, *value);
   }
   if (json) {
