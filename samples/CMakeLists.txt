@@ -7,11 +7,13 @@ foreach(src ${LFD_SAMPLES})
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
     BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
   target_compile_options(sample_${name} PRIVATE -Wall -Wextra -Werror -pedantic)
-  set_property(TARGET sample_${name} PROPERTY C_STANDARD 99)
+  # Strict C99 (-std=c99, not gnu99): what a host author copying the file compiles with.
+  set_target_properties(sample_${name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+    C_EXTENSIONS OFF)
   if(name STREQUAL "dlopen_host")
     # Resolves only lfd_get_api at run time: header only, no link to liblfd.
     target_include_directories(sample_${name} PRIVATE ${CMAKE_SOURCE_DIR}/include)
-    target_link_libraries(sample_${name} PRIVATE ${CMAKE_DL_LIBS})
+    target_link_libraries(sample_${name} PRIVATE ${CMAKE_DL_LIBS} m)
     add_dependencies(sample_${name} lfd)
   else()
     target_link_libraries(sample_${name} PRIVATE lfd m)
