@@ -53,6 +53,16 @@ std::string config_to_text(const Config& cfg) {
   return s;
 }
 
+std::string shortest_double_text(double v) {
+  // Integers print plainly ("50", not "5e+01").
+  if (v == std::floor(v) && std::fabs(v) < 1e15) return strformat("%.0f", v);
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::string t = strformat("%.*g", precision, v);
+    if (std::strtod(t.c_str(), nullptr) == v) return t;
+  }
+  return strformat("%.17g", v);
+}
+
 ConfigReader::ConfigReader(const Config& cfg, std::string owner)
     : cfg_(cfg), owner_(std::move(owner)) {}
 
@@ -94,7 +104,7 @@ double ConfigReader::get_double(const std::string& key, double def, double lo, d
       fail(LFD_E_CONFIG, "%s: '%s' = %g is outside [%g, %g]", owner_.c_str(), key.c_str(),
            v, lo, hi);
   }
-  resolved_[key] = strformat("%.17g", v);
+  resolved_[key] = shortest_double_text(v);
   return v;
 }
 
@@ -208,7 +218,7 @@ std::vector<double> ConfigReader::get_double_list(const std::string& key,
     }
   }
   std::string text;
-  for (auto x : v) text += (text.empty() ? "" : ",") + strformat("%.17g", x);
+  for (auto x : v) text += (text.empty() ? "" : ",") + shortest_double_text(x);
   resolved_[key] = text;
   return v;
 }

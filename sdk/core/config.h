@@ -19,6 +19,8 @@ using Config = std::map<std::string, std::string>;
 void parse_config_text(const std::string& text, Config& cfg);
 // Validates a key: [a-z0-9_.]+, 1..64 bytes.
 bool valid_config_key(const std::string& key);
+// The shortest decimal text that reads back as exactly v ("50", "0.1").
+std::string shortest_double_text(double v);
 // "a=1;b=2" in key order.
 std::string config_to_text(const Config& cfg);
 

@@ -39,16 +39,6 @@ std::string builtin_spec_name(const std::string& name, const Config& non_default
   return s;
 }
 
-std::string shortest_double_text(double v) {
-  // Integers print plainly ("50", not "5e+01").
-  if (v == std::floor(v) && std::fabs(v) < 1e15) return strformat("%.0f", v);
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::string s = strformat("%.*g", precision, v);
-    if (std::strtod(s.c_str(), nullptr) == v) return s;
-  }
-  return strformat("%.17g", v);
-}
-
 std::string builtin_config_owner(const std::string& name) {
   return "env 'builtin:" + name + "'";
 }

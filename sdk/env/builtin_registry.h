@@ -28,8 +28,6 @@ std::unique_ptr<Env> make_builtin_env(const std::string& name, const Config& cfg
 // (key order), or nothing when it is empty: the canonical EnvSpec::name.
 std::string builtin_spec_name(const std::string& name, const Config& non_default);
 
-// Shortest decimal text that reads back as exactly `v` ("0.1", "50").
-std::string shortest_double_text(double v);
 
 // The owner string tasks give their ConfigReader: "env 'builtin:NAME'".
 std::string builtin_config_owner(const std::string& name);

@@ -28,14 +28,6 @@ TEST(BuiltinRegistryTest, SpecNameListsOptionsInKeyOrder) {
   EXPECT_EQ(builtin_spec_name("x", {{"b", "2"}, {"a", "1"}}), "builtin:x?a=1&b=2");
 }
 
-TEST(BuiltinRegistryTest, ShortestDoubleTextRoundTrips) {
-  EXPECT_EQ(shortest_double_text(0.1), "0.1");
-  EXPECT_EQ(shortest_double_text(50.0), "50");
-  EXPECT_EQ(shortest_double_text(0.05), "0.05");
-  const double third = 1.0 / 3.0;
-  EXPECT_EQ(std::strtod(shortest_double_text(third).c_str(), nullptr), third);
-}
-
 TEST(BuiltinRegistryTest, WrapAngle) {
   const double pi = 3.14159265358979323846;
   EXPECT_NEAR(wrap_angle(0.5), 0.5, 1e-15);

@@ -1,0 +1,100 @@
+#include "core/config.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+
+#include "core/error.h"
+
+namespace lfd {
+namespace {
+
+lfd_status code_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.code();
+  }
+  return LFD_OK;
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ConfigTest, ParsesPairsWithEverySeparatorAllOrNothing) {
+  Config c;
+  parse_config_text("a=1; b=two&c=3\nd=", c);
+  EXPECT_EQ(c.size(), 4u);
+  EXPECT_EQ(c["b"], "two");
+  EXPECT_EQ(c["d"], "");
+  const Config before = c;
+  EXPECT_EQ(code_of([&] { parse_config_text("e=5;oops", c); }), LFD_E_INVALID_ARGUMENT);
+  EXPECT_EQ(c, before);
+  EXPECT_EQ(code_of([&] { parse_config_text("Bad=1", c); }), LFD_E_INVALID_ARGUMENT);
+  EXPECT_EQ(config_to_text(c), "a=1;b=two;c=3;d=");
+}
+
+TEST(ConfigTest, KeysAreLowercaseWordsUpTo64Bytes) {
+  EXPECT_TRUE(valid_config_key("lr"));
+  EXPECT_TRUE(valid_config_key("net.hidden_2"));
+  EXPECT_FALSE(valid_config_key(""));
+  EXPECT_FALSE(valid_config_key("LR"));
+  EXPECT_FALSE(valid_config_key("a b"));
+  EXPECT_FALSE(valid_config_key(std::string(65, 'a')));
+}
+
+TEST(ConfigReaderTest, TypedValuesDefaultsAndRanges) {
+  Config c{{"lr", "0.5"}, {"n", "1e3"}, {"on", "yes"}, {"mode", "b"}, {"w", "1,2,3"},
+           {"x", "0.25,1"}};
+  ConfigReader r(c, "thing");
+  EXPECT_EQ(r.get_double("lr", 1.0, 0.0, 1.0), 0.5);
+  EXPECT_EQ(r.get_int("n", 0, 0, 5000), 1000);
+  EXPECT_TRUE(r.get_bool("on", false));
+  EXPECT_EQ(r.get_choice("mode", "a", {"a", "b"}), "b");
+  EXPECT_EQ(r.get_int_list("w", {}, 0, 9), (std::vector<int64_t>{1, 2, 3}));
+  EXPECT_EQ(r.get_double_list("x", {}), (std::vector<double>{0.25, 1.0}));
+  EXPECT_EQ(r.get_double("absent", 7.0, 0.0, 10.0), 7.0);
+  EXPECT_NO_THROW(r.finish());
+  EXPECT_EQ(r.resolved().at("absent"), "7");
+  EXPECT_EQ(r.resolved().at("lr"), "0.5");
+}
+
+TEST(ConfigReaderTest, BadValuesNameTheKeyAndTheRange) {
+  Config c{{"lr", "2"}, {"n", "x"}, {"b", "maybe"}, {"m", "z"}};
+  ConfigReader r(c, "learner 'bc'");
+  EXPECT_NE(message_of([&] { r.get_double("lr", 1, 0, 1); }).find("'lr' = 2 is outside [0, 1]"),
+            std::string::npos);
+  EXPECT_EQ(code_of([&] { r.get_int("n", 0, 0, 1); }), LFD_E_CONFIG);
+  EXPECT_EQ(code_of([&] { r.get_bool("b", true); }), LFD_E_CONFIG);
+  EXPECT_NE(message_of([&] { r.get_choice("m", "a", {"a", "b"}); }).find("not one of: a, b"),
+            std::string::npos);
+}
+
+TEST(ConfigReaderTest, UnknownKeysAreReportedWithTheValidOnes) {
+  Config c{{"lr", "0.1"}, {"learning_rate", "0.1"}};
+  ConfigReader r(c, "learner 'bc'");
+  r.get_double("lr", 1, 0, 1);
+  r.get_int("steps", 1, 1, 10);
+  const std::string m = message_of([&] { r.finish(); });
+  EXPECT_NE(m.find("unknown config key 'learning_rate'"), std::string::npos) << m;
+  EXPECT_NE(m.find("valid keys: lr, steps"), std::string::npos) << m;
+}
+
+TEST(ConfigTest, ShortestDoubleTextRoundTrips) {
+  EXPECT_EQ(shortest_double_text(0.1), "0.1");
+  EXPECT_EQ(shortest_double_text(50.0), "50");
+  EXPECT_EQ(shortest_double_text(0.05), "0.05");
+  const double third = 1.0 / 3.0;
+  EXPECT_EQ(std::strtod(shortest_double_text(third).c_str(), nullptr), third);
+}
+
+}  // namespace
+}  // namespace lfd
