@@ -320,6 +320,18 @@ def encode(text, what):
     return text.encode("utf-8")
 
 
+def read_fields(getter, handle, count):
+    """Named observation fields through lfd_env_field / lfd_dataset_field,
+    as (name, offset, size) tuples."""
+    out = []
+    for i in range(count):
+        name = ctypes.create_string_buffer(NAME_MAX)
+        offset, size = ctypes.c_uint32(), ctypes.c_uint32()
+        check(getter(handle, i, name, ctypes.byref(offset), ctypes.byref(size)))
+        out.append((name.value.decode(), offset.value, size.value))
+    return out
+
+
 def list_keys(getter, handle):
     """All keys of a getter(handle, index, buf, capacity, length) that
     answers LFD_E_NOT_FOUND past the last one, in the library's order."""

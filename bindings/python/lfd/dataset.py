@@ -75,14 +75,7 @@ class Dataset(Handle):
 
     def fields(self):
         """Named observation fields as (name, offset, size) tuples."""
-        out = []
-        for i in range(self.info().num_fields):
-            name = ctypes.create_string_buffer(N.NAME_MAX)
-            offset, size = ctypes.c_uint32(), ctypes.c_uint32()
-            N.check(N.lib.lfd_dataset_field(self._h, i, name, ctypes.byref(offset),
-                                            ctypes.byref(size)))
-            out.append((name.value.decode(), offset.value, size.value))
-        return out
+        return N.read_fields(N.lib.lfd_dataset_field, self._h, self.info().num_fields)
 
     def begin_episode(self, quality_level=0):
         """Opens an episode (quality 0 = best, larger = worse, -1 unknown)."""
