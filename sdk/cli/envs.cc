@@ -12,16 +12,11 @@ namespace {
 // The built-in task specs from lfd_env_list, plus the non-default variants
 // worth showing on their own line.
 std::vector<std::string> builtin_specs() {
-  std::vector<char> buf(4096);
-  size_t len = 0;
-  lfd_status s = lfd_env_list(buf.data(), buf.size(), &len);
-  if (s == LFD_E_INVALID_ARGUMENT && len + 1 > buf.size()) {
-    buf.resize(len + 1);
-    s = lfd_env_list(buf.data(), buf.size(), &len);
-  }
-  check(s);
+  const std::string text =
+      read_string([](char* buf, size_t cap, size_t* len) { return lfd_env_list(buf, cap, len); },
+                  "the task list")
+          .value_or("");
   std::vector<std::string> specs;
-  const std::string text(buf.data(), len);
   size_t i = 0;
   while (i < text.size()) {
     size_t j = text.find(',', i);

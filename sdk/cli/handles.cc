@@ -56,16 +56,12 @@ Policy load_policy(const std::string& path) {
   return Policy(policy);
 }
 
-namespace {
-
-// Both metadata getters copy like lfd_config_get: retry once with the
-// length the library reports when the first buffer is too small.
-template <typename Handle, typename Getter>
-std::optional<std::string> get_string(Handle* handle, const std::string& key, Getter getter) {
+std::optional<std::string> read_string(
+    const std::function<lfd_status(char*, size_t, size_t*)>& read, const std::string& what) {
   std::vector<char> buf(256);
   for (int attempt = 0; attempt < 2; ++attempt) {
     size_t length = 0;
-    const lfd_status status = getter(handle, key.c_str(), buf.data(), buf.size(), &length);
+    const lfd_status status = read(buf.data(), buf.size(), &length);
     if (status == LFD_OK) return std::string(buf.data(), length);
     if (status == LFD_E_NOT_FOUND) return std::nullopt;
     if (status == LFD_E_INVALID_ARGUMENT && length + 1 > buf.size()) {
@@ -74,17 +70,23 @@ std::optional<std::string> get_string(Handle* handle, const std::string& key, Ge
     }
     check(status);
   }
-  throw Failure(LFD_E_INTERNAL, "metadata '" + key + "' changed size while being read");
+  throw Failure(LFD_E_INTERNAL, what + " changed size while being read");
 }
 
-}  // namespace
-
 std::optional<std::string> dataset_metadata(const lfd_dataset* ds, const std::string& key) {
-  return get_string(ds, key, lfd_dataset_get_metadata);
+  return read_string(
+      [&](char* buf, size_t cap, size_t* len) {
+        return lfd_dataset_get_metadata(ds, key.c_str(), buf, cap, len);
+      },
+      "metadata '" + key + "'");
 }
 
 std::optional<std::string> policy_metadata(const lfd_policy* policy, const std::string& key) {
-  return get_string(policy, key, lfd_policy_get_metadata);
+  return read_string(
+      [&](char* buf, size_t cap, size_t* len) {
+        return lfd_policy_get_metadata(policy, key.c_str(), buf, cap, len);
+      },
+      "metadata '" + key + "'");
 }
 
 Config make_config(const std::vector<std::string>& items) {

@@ -6,6 +6,7 @@
 #ifndef LFD_CLI_HANDLES_H_
 #define LFD_CLI_HANDLES_H_
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -57,6 +58,12 @@ struct lfd_policy_info policy_info(const lfd_policy* policy);
 Dataset make_dataset_for(lfd_env* env);
 Dataset load_dataset(const std::string& path);
 Policy load_policy(const std::string& path);
+
+// Reads a string from a call that copies like lfd_config_get (retrying once
+// with the length it reports when the buffer is too small); nullopt when it
+// answers LFD_E_NOT_FOUND. `what` names the value in the error.
+std::optional<std::string> read_string(
+    const std::function<lfd_status(char*, size_t, size_t*)>& read, const std::string& what);
 
 // Metadata value of `key`, or nullopt when the key is not set.
 std::optional<std::string> dataset_metadata(const lfd_dataset* ds, const std::string& key);

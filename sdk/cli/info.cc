@@ -19,16 +19,11 @@ std::vector<std::string> metadata_keys(
     H* h, lfd_status (*key_at)(H*, uint32_t, char*, size_t, size_t*)) {
   std::vector<std::string> keys;
   for (uint32_t i = 0;; ++i) {
-    std::vector<char> buf(256);
-    size_t len = 0;
-    lfd_status s = key_at(h, i, buf.data(), buf.size(), &len);
-    if (s == LFD_E_INVALID_ARGUMENT && len + 1 > buf.size()) {
-      buf.resize(len + 1);
-      s = key_at(h, i, buf.data(), buf.size(), &len);
-    }
-    if (s == LFD_E_NOT_FOUND) return keys;
-    check(s);
-    keys.emplace_back(buf.data(), len);
+    auto key = read_string(
+        [&](char* buf, size_t cap, size_t* len) { return key_at(h, i, buf, cap, len); },
+        "metadata key " + std::to_string(i));
+    if (!key) return keys;
+    keys.push_back(std::move(*key));
   }
 }
 
