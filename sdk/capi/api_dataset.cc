@@ -101,12 +101,7 @@ LFD_API lfd_status lfd_dataset_field(const lfd_dataset* ds, uint32_t index, char
                                      uint32_t* offset_out, uint32_t* size_out) {
   return guard("lfd_dataset_field", [&] {
     auto h = dataset_ro(ds);
-    const auto& fields = h->fields();
-    if (index >= fields.size())
-      fail(LFD_E_INVALID_ARGUMENT, "index is %u; the dataset has %zu fields", index, fields.size());
-    if (name_out) std::snprintf(name_out, LFD_NAME_MAX, "%s", fields[index].name.c_str());
-    if (offset_out) *offset_out = fields[index].offset;
-    if (size_out) *size_out = fields[index].size;
+    copy_field_out(h->fields(), index, "the dataset", name_out, offset_out, size_out);
   });
 }
 

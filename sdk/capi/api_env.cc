@@ -118,13 +118,8 @@ LFD_API lfd_status lfd_env_field(const lfd_env* env, uint32_t index, char* name_
                                  uint32_t* offset_out, uint32_t* size_out) {
   return guard("lfd_env_field", [&] {
     auto h = env_ro(env);
-    const auto& fields = h->env->spec().fields;
-    if (index >= fields.size())
-      fail(LFD_E_INVALID_ARGUMENT, "index is %u; env '%s' has %zu fields", index,
-           h->env->spec().name.c_str(), fields.size());
-    if (name_out) std::snprintf(name_out, LFD_NAME_MAX, "%s", fields[index].name.c_str());
-    if (offset_out) *offset_out = fields[index].offset;
-    if (size_out) *size_out = fields[index].size;
+    copy_field_out(h->env->spec().fields, index, "env '" + h->env->spec().name + "'", name_out,
+                   offset_out, size_out);
   });
 }
 

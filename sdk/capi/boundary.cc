@@ -1,6 +1,7 @@
 #include "capi/boundary.h"
 
 #include <atomic>
+#include <cstdio>
 #include <mutex>
 
 namespace lfd::capi {
@@ -44,6 +45,16 @@ void copy_string_out(const std::string& s, char* buf, size_t capacity, size_t* l
   std::memcpy(buf, s.data(), s.size());
   buf[s.size()] = '\0';
   if (length_out) *length_out = s.size();
+}
+
+void copy_field_out(const std::vector<ObsField>& fields, uint32_t index, const std::string& owner,
+                    char* name_out, uint32_t* offset_out, uint32_t* size_out) {
+  if (index >= fields.size())
+    fail(LFD_E_INVALID_ARGUMENT, "index is %u; %s has %zu fields", index, owner.c_str(),
+         fields.size());
+  if (name_out) std::snprintf(name_out, LFD_NAME_MAX, "%s", fields[index].name.c_str());
+  if (offset_out) *offset_out = fields[index].offset;
+  if (size_out) *size_out = fields[index].size;
 }
 
 lfd_status set_log_callback(lfd_log_fn fn, int32_t max_level, void* user) noexcept {

@@ -9,9 +9,11 @@
 #include <iterator>
 #include <new>
 #include <string>
+#include <vector>
 
 #include "capi/registry.h"
 #include "core/error.h"
+#include "core/space.h"
 #include "lfd/lfd.h"
 
 namespace lfd::capi {
@@ -63,6 +65,11 @@ inline void require_struct(const void* p, uint32_t struct_size, size_t v1_size,
 
 // Copies `s` into a caller buffer per the lfd_config_get convention.
 void copy_string_out(const std::string& s, char* buf, size_t capacity, size_t* length_out);
+
+// Writes the index-th field per lfd_env_field / lfd_dataset_field (outputs may
+// be NULL); `owner` ("env 'x'", "the dataset") names the holder in the error.
+void copy_field_out(const std::vector<ObsField>& fields, uint32_t index, const std::string& owner,
+                    char* name_out, uint32_t* offset_out, uint32_t* size_out);
 
 // The index-th key of a map (LFD_E_NOT_FOUND past the end).
 template <typename Map>
