@@ -37,6 +37,26 @@ if(LFD_CAPI_TEST_SOURCES)
   gtest_discover_tests(lfd_capi_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS capi)
 endif()
 
+# Adapter tests: tests/<adapter>/*_test.cc link the adapter's implementation
+# library (internal classes) and liblfd.so; liblfd finds liblfd_<adapter>.so
+# beside itself in build/lib for the tests that go through lfd_env_create.
+foreach(adapter mujoco bullet)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${adapter}/*_test.cc)
+  if(srcs AND TARGET lfd_${adapter}_impl)
+    add_executable(lfd_${adapter}_tests ${srcs})
+    target_link_libraries(lfd_${adapter}_tests PRIVATE lfd_${adapter}_impl lfd GTest::gtest_main
+                          Threads::Threads)
+    add_dependencies(lfd_${adapter}_tests lfd_${adapter})
+    target_include_directories(lfd_${adapter}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(lfd_${adapter}_tests PRIVATE
+      LFD_TEST_DATA_DIR="${LFD_TEST_DATA_DIR}" LFD_LIB_DIR="${CMAKE_BINARY_DIR}/lib")
+    target_compile_options(lfd_${adapter}_tests PRIVATE ${LFD_WARNINGS})
+    set_target_properties(lfd_${adapter}_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
+    gtest_discover_tests(lfd_${adapter}_tests DISCOVERY_TIMEOUT 120
+                         PROPERTIES LABELS "adapter;${adapter}")
+  endif()
+endforeach()
+
 add_subdirectory(python)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/abi/CMakeLists.txt)

@@ -53,7 +53,7 @@ extern "C" {
 /* ------------------------------------------------------------------------ */
 
 #define LFD_VERSION_MAJOR 1 /* incompatible ABI changes bump this and the SONAME */
-#define LFD_VERSION_MINOR 0 /* compatible additions */
+#define LFD_VERSION_MINOR 1 /* compatible additions */
 #define LFD_VERSION_PATCH 0 /* fixes */
 /* M * 10^6 + m * 10^3 + p */
 #define LFD_VERSION_NUMBER \
@@ -114,6 +114,13 @@ LFD_API const char* lfd_last_error(void);
 #define LFD_LOG_DEBUG 3
 
 /** Receives log lines. `message` is valid only during the call. */
+/** Sets this thread's last-error message and returns `status`. For adapter
+ *  libraries and host wrappers that report through lfd_last_error(); an env
+ *  callback that calls it before returning non-zero has `message` included
+ *  in the LFD_E_CALLBACK error of the lfd call that invoked it. `message`
+ *  may be NULL (then the status name is used). */
+LFD_API lfd_status lfd_set_error(lfd_status status, const char* message);
+
 typedef void (*lfd_log_fn)(int32_t level, const char* message, void* user);
 
 /** Installs (or with fn = NULL removes) a process-wide log callback that
@@ -179,6 +186,12 @@ LFD_API lfd_status lfd_config_get(const lfd_config* cfg, const char* key,
  *  Errors: LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (syntax, naming the
  *  offending pair). */
 LFD_API lfd_status lfd_config_parse(lfd_config* cfg, const char* text);
+
+/** Copies the index-th key (keys in ascending byte order) like
+ *  lfd_config_get; LFD_E_NOT_FOUND past the last key. Errors:
+ *  LFD_E_INVALID_HANDLE, LFD_E_NOT_FOUND, LFD_E_INVALID_ARGUMENT. */
+LFD_API lfd_status lfd_config_key(const lfd_config* cfg, uint32_t index, char* buf,
+                                  size_t capacity, size_t* length_out);
 
 /** Destroys a configuration. NULL is a no-op. Objects created with it keep
  *  their own copy of what they read. Errors: LFD_E_INVALID_HANDLE, LFD_E_BUSY. */
@@ -404,15 +417,34 @@ typedef struct lfd_env_callbacks {
   int32_t (*set_state)(const double* state, float* obs_out, void* user);
   /* Optional (NULL): called once when the env is destroyed. */
   void (*destroy)(void* user);
+  /* ---- end of the 1.0 fields: the ones below are read only when
+     struct_size covers them (LFD_ENV_CALLBACKS_V1_SIZE is the 1.0 size) ---- */
+  /* Named observation fields (0 = none): num_fields names, offsets and
+     sizes; the fields must lie inside obs_dim. Copied at creation. */
+  uint32_t num_fields;
+  const char* const* field_names;
+  const uint32_t* field_offsets;
+  const uint32_t* field_sizes;
+  /* Optional (NULL): a scripted expert; writes act_dim floats for `obs`. */
+  int32_t (*expert_act)(const float* obs, float* act_out, void* user);
 } lfd_env_callbacks;
+
+/** Size of lfd_env_callbacks as version 1.0 defined it (through `destroy`). */
+#define LFD_ENV_CALLBACKS_V1_SIZE \
+  (offsetof(lfd_env_callbacks, destroy) + sizeof(void (*)(void*)))
 
 /** Creates a built-in or adapter environment from a spec such as
  *  "builtin:point_reach", "builtin:mountain_car?actions=discrete&reward=sparse"
- *  or "mujoco:hopper". Keys after '?' and keys in `cfg` (may be NULL) set
- *  options; the spec's win. Errors: LFD_E_INVALID_ARGUMENT, LFD_E_NOT_FOUND
- *  (no such task, listing the known ones), LFD_E_CONFIG (unknown key or bad
- *  value, naming the valid keys), LFD_E_UNSUPPORTED (adapter library
- *  missing). */
+ *  or "mujoco:hopper?reward=sparse_progress". Keys after '?' and keys in
+ *  `cfg` (may be NULL) set options; the spec's win. A prefix other than
+ *  "builtin" names an adapter library, liblfd_<prefix>.so, looked for in each
+ *  directory of the LFD_ADAPTER_PATH environment variable (':'-separated),
+ *  then beside liblfd itself (see lfd_adapter.h). Errors:
+ *  LFD_E_INVALID_ARGUMENT, LFD_E_NOT_FOUND (no such task, listing the known
+ *  ones), LFD_E_CONFIG (unknown key or bad value, naming the valid keys),
+ *  LFD_E_UNSUPPORTED (adapter library missing, naming the file and the
+ *  directories searched), LFD_E_FORMAT (a model file the adapter could not
+ *  read). */
 LFD_API lfd_status lfd_env_create(const char* spec, const lfd_config* cfg,
                                   lfd_env** out);
 
@@ -465,14 +497,72 @@ LFD_API lfd_status lfd_env_get_state(lfd_env* env, double* state_out);
 LFD_API lfd_status lfd_env_set_state(lfd_env* env, const double* state,
                                      float* obs_out);
 
-/** Writes a comma-separated list of the built-in task specs (for example
- *  "builtin:point_reach,builtin:mountain_car,...") into buf like
- *  lfd_config_get. Errors: LFD_E_INVALID_ARGUMENT (buffer too small). */
+/** Writes a comma-separated list of every task spec lfd can create (for
+ *  example "builtin:point_reach,builtin:mountain_car,...,mujoco:hopper,...")
+ *  into buf like lfd_config_get: the built-in tasks, then the tasks of each
+ *  adapter library found (see lfd_env_create). Errors: LFD_E_INVALID_ARGUMENT
+ *  (buffer too small). */
 LFD_API lfd_status lfd_env_list(char* buf, size_t capacity, size_t* length_out);
+
+/** Writes a one-line description of a task's options into buf like
+ *  lfd_config_get, as "key=default (choice|choice): meaning; key=...", for
+ *  example "reward=dense (dense|sparse_progress): reward variant; ...".
+ *  `spec` is "prefix:name" (options after '?' are ignored). Errors:
+ *  LFD_E_INVALID_ARGUMENT, LFD_E_NOT_FOUND, LFD_E_UNSUPPORTED (adapter
+ *  library missing). */
+LFD_API lfd_status lfd_env_describe(const char* spec, char* buf, size_t capacity,
+                                    size_t* length_out);
 
 /** Destroys an env (calling the host's destroy callback). NULL is a no-op.
  *  Errors: LFD_E_INVALID_HANDLE, LFD_E_BUSY. */
 LFD_API lfd_status lfd_env_destroy(lfd_env* env);
+
+/* ------------------------------------------------------------------------ */
+/* Vector environments                                                      */
+/* ------------------------------------------------------------------------ */
+
+/** N copies of one task stepped together by a pool of threads. Results do
+ *  not depend on the thread count: env i's k-th episode (k = 0, 1, ...) is
+ *  reset with a seed derived only from (seed, i, k). */
+typedef struct lfd_vec_env lfd_vec_env;
+
+/** Creates `num_envs` (1..4096) envs from `spec` and `cfg` like
+ *  lfd_env_create, stepped by `num_threads` threads (0 = one per core, at
+ *  most num_envs). Errors: as lfd_env_create, and LFD_E_INVALID_ARGUMENT
+ *  (num_envs or num_threads out of range). */
+LFD_API lfd_status lfd_vec_env_create(const char* spec, const lfd_config* cfg,
+                                      uint32_t num_envs, uint32_t num_threads,
+                                      lfd_vec_env** out);
+
+/** Resets every env (episode 0 of each, seeds derived from `seed`) and
+ *  writes num_envs * obs_dim floats (env-major) to obs_out. Errors:
+ *  LFD_E_INVALID_HANDLE, LFD_E_BUSY, LFD_E_INVALID_ARGUMENT, LFD_E_CALLBACK,
+ *  LFD_E_NUMERIC. */
+LFD_API lfd_status lfd_vec_env_reset(lfd_vec_env* venv, uint64_t seed, float* obs_out);
+
+/** Steps every env with num_envs * act_dim floats (env-major). Writes
+ *  num_envs observations, rewards and LFD_END_* flags. An env whose episode
+ *  ended is reset at once with its next episode seed: obs_out then holds
+ *  the first observation of the new episode, and final_obs_out (may be NULL;
+ *  num_envs * obs_dim floats) holds the last observation of the ended one
+ *  (rows of envs that did not end are left as they were). Every action is
+ *  checked before any env steps, so a bad action changes nothing. Errors:
+ *  LFD_E_INVALID_HANDLE, LFD_E_BUSY, LFD_E_STATE (not reset),
+ *  LFD_E_NUMERIC (NaN/Inf action, naming the env), LFD_E_INVALID_ARGUMENT,
+ *  LFD_E_CALLBACK (then the vector env must be reset again). */
+LFD_API lfd_status lfd_vec_env_step(lfd_vec_env* venv, const float* act,
+                                    float* obs_out, float* reward_out,
+                                    uint32_t* end_flags_out, float* final_obs_out);
+
+/** Fills *out with the description of one of the envs and writes the
+ *  number of envs to *num_envs_out (may be NULL). Errors:
+ *  LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT. */
+LFD_API lfd_status lfd_vec_env_info(const lfd_vec_env* venv, struct lfd_env_info* out,
+                                    uint32_t* num_envs_out);
+
+/** Destroys a vector env and its envs. NULL is a no-op. Errors:
+ *  LFD_E_INVALID_HANDLE, LFD_E_BUSY. */
+LFD_API lfd_status lfd_vec_env_destroy(lfd_vec_env* venv);
 
 /* ------------------------------------------------------------------------ */
 /* Progress                                                                 */
@@ -788,7 +878,16 @@ typedef struct lfd_api {
   lfd_status (*dataset_metadata_key)(const lfd_dataset*, uint32_t, char*, size_t, size_t*);
   lfd_status (*env_list)(char*, size_t, size_t*);
   lfd_status (*policy_metadata_key)(const lfd_policy*, uint32_t, char*, size_t, size_t*);
-  /* ---- end of version 1 ---- */
+  /* ---- end of version 1 (1.0) ---- */
+  lfd_status (*config_key)(const lfd_config*, uint32_t, char*, size_t, size_t*);
+  lfd_status (*env_describe)(const char*, char*, size_t, size_t*);
+  lfd_status (*vec_env_create)(const char*, const lfd_config*, uint32_t, uint32_t, lfd_vec_env**);
+  lfd_status (*vec_env_reset)(lfd_vec_env*, uint64_t, float*);
+  lfd_status (*vec_env_step)(lfd_vec_env*, const float*, float*, float*, uint32_t*, float*);
+  lfd_status (*vec_env_info)(const lfd_vec_env*, struct lfd_env_info*, uint32_t*);
+  lfd_status (*vec_env_destroy)(lfd_vec_env*);
+  lfd_status (*set_error)(lfd_status, const char*);
+  /* ---- end of version 1.1 ---- */
 } lfd_api;
 
 /** Returns the function table of version `abi_version` (1 ..

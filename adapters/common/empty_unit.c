@@ -1,0 +1,1 @@
+/* A shared library needs one source of its own; the adapter code comes from its static library. */
