@@ -28,7 +28,8 @@ packages=(
   # libraries the SDK and its tools build against
   libeigen3-dev libflatbuffers-dev flatbuffers-compiler libcli11-dev nlohmann-json3-dev
   # simulator adapters
-  libmujoco-dev libbullet-dev
+  # (libqhull-dev: Debian's mujoco CMake target names /usr/include/libqhull_r)
+  libmujoco-dev libqhull-dev libbullet-dev
   # tests and benchmarks harness
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   # ABI checks (abidw/abidiff)

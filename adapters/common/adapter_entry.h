@@ -24,7 +24,7 @@ struct TaskEntry {
 };
 
 // Builds (once) and returns the table for `prefix`. `tasks` is called once.
-const lfd_adapter* adapter_table(const char* prefix,
+const lfd_adapter_table* adapter_table(const char* prefix,
                                  const std::function<std::vector<TaskEntry>()>& tasks,
                                  uint32_t lfd_abi_version);
 
@@ -39,7 +39,7 @@ std::unique_ptr<AdapterEnv> create_task(const std::vector<TaskEntry>& tasks,
 // Defines the exported entry symbol. TASKS_FN: a function returning
 // std::vector<lfd_adapter::TaskEntry>.
 #define LFD_DEFINE_ADAPTER_ENTRY(PREFIX, TASKS_FN)                                 \
-  extern "C" __attribute__((visibility("default"))) const lfd_adapter*            \
+  extern "C" __attribute__((visibility("default"))) const lfd_adapter_table*            \
   lfd_adapter_entry(uint32_t lfd_abi_version) {                                   \
     return lfd_adapter::adapter_table(PREFIX, TASKS_FN, lfd_abi_version);         \
   }

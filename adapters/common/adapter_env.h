@@ -51,16 +51,18 @@ class AdapterEnv {
   virtual void expert_act(const float* obs, float* act);
 };
 
-// Callbacks whose user pointer is `env` (ownership passes to liblfd on
-// success; the pointers in *cb point into env and live as long as it).
-void fill_callbacks(AdapterEnv* env, lfd_env_callbacks* cb);
+// Fills *cb for env and returns the callbacks' user pointer, which now owns
+// env (cb->destroy(user) deletes it; the pointers in *cb live as long as
+// it). The caller passes both to liblfd, or calls cb->destroy(user) itself.
+void* fill_callbacks(std::unique_ptr<AdapterEnv> env, lfd_env_callbacks* cb);
 
 // Wraps env as an lfd_env through lfd_env_create_callbacks. On failure env
 // is destroyed and AdapterError carries liblfd's message.
 void make_env_handle(std::unique_ptr<AdapterEnv> env, lfd_env** out);
 
 // Runs body for an exported call: LFD_OK, or the status of the exception it
-// threw with its message set through lfd_set_error. Never throws.
+// threw with its message (prefixed with "fn: " unless fn is NULL) set
+// through lfd_set_error. Never throws.
 template <typename F>
 lfd_status exported(const char* fn, F&& body) noexcept;
 

@@ -59,7 +59,7 @@ extern "C" {
 #define LFD_VERSION_NUMBER \
   (LFD_VERSION_MAJOR * 1000000 + LFD_VERSION_MINOR * 1000 + LFD_VERSION_PATCH)
 /* Version of the function table returned by lfd_get_api (append-only). */
-#define LFD_ABI_VERSION 1
+#define LFD_ABI_VERSION 2
 
 /** Version of the library actually loaded, as LFD_VERSION_NUMBER encodes it.
  *  A host compiled against this header should refuse a library whose major
@@ -878,7 +878,7 @@ typedef struct lfd_api {
   lfd_status (*dataset_metadata_key)(const lfd_dataset*, uint32_t, char*, size_t, size_t*);
   lfd_status (*env_list)(char*, size_t, size_t*);
   lfd_status (*policy_metadata_key)(const lfd_policy*, uint32_t, char*, size_t, size_t*);
-  /* ---- end of version 1 (1.0) ---- */
+  /* ---- end of version 1 (lfd 1.0) ---- */
   lfd_status (*config_key)(const lfd_config*, uint32_t, char*, size_t, size_t*);
   lfd_status (*env_describe)(const char*, char*, size_t, size_t*);
   lfd_status (*vec_env_create)(const char*, const lfd_config*, uint32_t, uint32_t, lfd_vec_env**);
@@ -887,7 +887,7 @@ typedef struct lfd_api {
   lfd_status (*vec_env_info)(const lfd_vec_env*, struct lfd_env_info*, uint32_t*);
   lfd_status (*vec_env_destroy)(lfd_vec_env*);
   lfd_status (*set_error)(lfd_status, const char*);
-  /* ---- end of version 1.1 ---- */
+  /* ---- end of version 2 (lfd 1.1) ---- */
 } lfd_api;
 
 /** Returns the function table of version `abi_version` (1 ..

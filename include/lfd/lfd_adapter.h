@@ -28,8 +28,8 @@ extern "C" {
 /** Bytes of the error message buffer create/describe receive. */
 #define LFD_ADAPTER_ERROR_MAX 1024
 
-typedef struct lfd_adapter {
-  uint32_t struct_size;   /* sizeof(lfd_adapter) */
+typedef struct lfd_adapter_table {
+  uint32_t struct_size;   /* sizeof(lfd_adapter_table) */
   uint32_t abi_version;   /* LFD_ADAPTER_ABI_VERSION */
   const char* prefix;     /* "mujoco": the spec prefix and library name */
   const char* tasks;      /* comma-separated task names: "hopper,walker2d,..." */
@@ -46,11 +46,11 @@ typedef struct lfd_adapter {
   lfd_status (*create)(const char* task, uint32_t n_options, const char* const* keys,
                        const char* const* values, lfd_env_callbacks* cb_out, void** user_out,
                        char* err);
-} lfd_adapter;
+} lfd_adapter_table;
 
 /** Returns the adapter's table for liblfd's `lfd_abi_version`, or NULL if the
  *  adapter cannot serve it. Must not fail otherwise, and must be cheap. */
-typedef const lfd_adapter* (*lfd_adapter_entry_fn)(uint32_t lfd_abi_version);
+typedef const lfd_adapter_table* (*lfd_adapter_entry_fn)(uint32_t lfd_abi_version);
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -14,6 +14,10 @@ extern "C" {
 
 LFD_API const char* lfd_last_error(void) { return lfd::capi::last_error(); }
 
+LFD_API lfd_status lfd_set_error(lfd_status status, const char* message) {
+  return set_error(status, message != nullptr ? message : lfd_status_name(status));
+}
+
 LFD_API lfd_status lfd_set_log_callback(lfd_log_fn fn, int32_t max_level, void* user) {
   return guard("lfd_set_log_callback", [&] {
     if (max_level < LFD_LOG_ERROR || max_level > LFD_LOG_DEBUG)
@@ -62,6 +66,14 @@ LFD_API lfd_status lfd_config_parse(lfd_config* cfg, const char* text) {
     auto h = lookup<Config>(cfg, Kind::kConfig, Access::kExclusive, "cfg");
     require_arg(text, "text");
     parse_config_text(text, *h);
+  });
+}
+
+LFD_API lfd_status lfd_config_key(const lfd_config* cfg, uint32_t index, char* buf,
+                                  size_t capacity, size_t* length_out) {
+  return guard("lfd_config_key", [&] {
+    auto h = lookup<Config>(cfg, Kind::kConfig, Access::kShared, "cfg");
+    copy_string_out(nth_key(*h, index), buf, capacity, length_out);
   });
 }
 

@@ -31,6 +31,24 @@ lfd_env* wrap(std::unique_ptr<Env> e) {
 
 }  // namespace
 
+void lfd::capi::fill_env_info(const Env& env, struct lfd_env_info* out) {
+  const EnvSpec& s = env.spec();
+  struct lfd_env_info r;
+  std::memset(&r, 0, sizeof r);
+  r.struct_size = sizeof r;
+  r.obs_dim = s.obs_dim;
+  r.act_dim = s.act_space.dim;
+  r.action_kind = s.act_space.kind;
+  r.n_actions = s.act_space.n;
+  r.horizon = s.horizon;
+  r.has_bounds = s.act_space.bounded() ? 1 : 0;
+  r.has_expert = s.has_expert ? 1 : 0;
+  r.state_dim = s.state_dim;
+  r.num_fields = static_cast<uint32_t>(s.fields.size());
+  std::snprintf(r.name, sizeof r.name, "%s", s.name.c_str());
+  *out = r;
+}
+
 extern "C" {
 
 LFD_API lfd_status lfd_env_create(const char* spec, const lfd_config* cfg, lfd_env** out) {
@@ -80,21 +98,7 @@ LFD_API lfd_status lfd_env_info(const lfd_env* env, struct lfd_env_info* out) {
   return guard("lfd_env_info", [&] {
     auto h = env_ro(env);
     require_struct(out, out ? out->struct_size : 0, sizeof(struct lfd_env_info), "out");
-    const EnvSpec& s = h->env->spec();
-    struct lfd_env_info r;
-    std::memset(&r, 0, sizeof r);
-    r.struct_size = sizeof r;
-    r.obs_dim = s.obs_dim;
-    r.act_dim = s.act_space.dim;
-    r.action_kind = s.act_space.kind;
-    r.n_actions = s.act_space.n;
-    r.horizon = s.horizon;
-    r.has_bounds = s.act_space.bounded() ? 1 : 0;
-    r.has_expert = s.has_expert ? 1 : 0;
-    r.state_dim = s.state_dim;
-    r.num_fields = static_cast<uint32_t>(s.fields.size());
-    std::snprintf(r.name, sizeof r.name, "%s", s.name.c_str());
-    *out = r;
+    fill_env_info(*h->env, out);
   });
 }
 
@@ -163,8 +167,16 @@ LFD_API lfd_status lfd_env_set_state(lfd_env* env, const double* state, float* o
 LFD_API lfd_status lfd_env_list(char* buf, size_t capacity, size_t* length_out) {
   return guard("lfd_env_list", [&] {
     std::string names;
-    for (const auto& n : builtin_env_names()) names += (names.empty() ? "" : ",") + n;
+    for (const auto& n : env_names()) names += (names.empty() ? "" : ",") + n;
     copy_string_out(names, buf, capacity, length_out);
+  });
+}
+
+LFD_API lfd_status lfd_env_describe(const char* spec, char* buf, size_t capacity,
+                                    size_t* length_out) {
+  return guard("lfd_env_describe", [&] {
+    require_arg(spec, "spec");
+    copy_string_out(describe_env(spec), buf, capacity, length_out);
   });
 }
 

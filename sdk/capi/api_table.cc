@@ -5,9 +5,11 @@
 
 namespace {
 
-const lfd_api kApiV1 = {
+// The whole table (version LFD_ABI_VERSION). Older versions are served by
+// copies that differ only in abi_version and struct_size.
+const lfd_api kApi = {
     sizeof(lfd_api),
-    1,
+    LFD_ABI_VERSION,
     lfd_version,
     lfd_abi_version,
     lfd_status_name,
@@ -73,6 +75,15 @@ const lfd_api kApiV1 = {
     lfd_dataset_metadata_key,
     lfd_env_list,
     lfd_policy_metadata_key,
+    // version 2
+    lfd_config_key,
+    lfd_env_describe,
+    lfd_vec_env_create,
+    lfd_vec_env_reset,
+    lfd_vec_env_step,
+    lfd_vec_env_info,
+    lfd_vec_env_destroy,
+    lfd_set_error,
 };
 
 // The v1 table never changes: new calls are appended after
@@ -80,14 +91,28 @@ const lfd_api kApiV1 = {
 static_assert(offsetof(lfd_api, version) == 8, "lfd_api v1 layout changed");
 static_assert(offsetof(lfd_api, policy_metadata_key) == 8 + 64 * sizeof(void*),
               "lfd_api v1 layout changed");
-static_assert(sizeof(lfd_api) == 8 + 65 * sizeof(void*), "lfd_api v1 size changed");
+// Version 2 appended eight calls after policy_metadata_key.
+constexpr size_t kV1Size = 8 + 65 * sizeof(void*);
+static_assert(offsetof(lfd_api, config_key) == kV1Size,
+              "lfd_api version 2 members must follow the version 1 ones");
+static_assert(sizeof(lfd_api) == 8 + 73 * sizeof(void*), "lfd_api version 2 size changed");
+static_assert(LFD_ABI_VERSION == 2, "add the new version's size here");
+
+lfd_api versioned(uint32_t v, size_t size) {
+  lfd_api t = kApi;
+  t.abi_version = v;
+  t.struct_size = static_cast<uint32_t>(size);
+  return t;
+}
 
 }  // namespace
 
 extern "C" {
 
 LFD_API const lfd_api* lfd_get_api(uint32_t abi_version) {
-  if (abi_version == 1) return &kApiV1;
+  static const lfd_api v1 = versioned(1, kV1Size);
+  if (abi_version == 1) return &v1;
+  if (abi_version == 2) return &kApi;
   return nullptr;
 }
 

@@ -1,14 +1,13 @@
 #include "capi/boundary.h"
 
+#include "core/thread_error.h"
+
 #include <atomic>
 #include <cstdio>
 #include <mutex>
 
 namespace lfd::capi {
 namespace {
-
-constexpr size_t kMessageMax = 1024;
-thread_local char t_message[kMessageMax] = {0};
 
 std::mutex g_log_mutex;
 lfd_log_fn g_log_fn = nullptr;
@@ -18,16 +17,13 @@ std::atomic<int32_t> g_log_level{-1};
 }  // namespace
 
 lfd_status set_error(lfd_status code, const char* message) noexcept {
-  size_t n = std::strlen(message);
-  if (n >= kMessageMax) n = kMessageMax - 1;
-  std::memcpy(t_message, message, n);
-  t_message[n] = '\0';
+  set_thread_error(message);
   return code;
 }
 
-void clear_error() noexcept { t_message[0] = '\0'; }
+void clear_error() noexcept { clear_thread_error(); }
 
-const char* last_error() noexcept { return t_message; }
+const char* last_error() noexcept { return thread_error(); }
 
 void log(int32_t level, const std::string& message) noexcept {
   if (level > g_log_level.load(std::memory_order_relaxed)) return;

@@ -54,6 +54,7 @@ const char* kind_name(Kind k) {
     case Kind::kEnv: return "env";
     case Kind::kLearner: return "learner";
     case Kind::kPolicy: return "policy";
+    case Kind::kVecEnv: return "vector env";
   }
   return "object";
 }
@@ -103,7 +104,7 @@ static Slot* check(uintptr_t handle, Kind kind, const char* arg, uint64_t* tag_o
   const uint8_t hkind = static_cast<uint8_t>((h >> 24) & 0xFF);
   const uint32_t gen = static_cast<uint32_t>(h >> 32);
   Slot* s = low ? slot_at(low - 1) : nullptr;
-  if (!s || hkind == 0 || hkind > 5 || gen == 0)
+  if (!s || hkind == 0 || hkind > 6 || gen == 0)
     fail(LFD_E_INVALID_HANDLE, "argument '%s' is not an lfd handle; expected a %s", arg,
          kind_name(kind));
   if (hkind != static_cast<uint8_t>(kind))

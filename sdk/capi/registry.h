@@ -10,7 +10,8 @@
 
 namespace lfd::capi {
 
-enum class Kind : uint8_t { kConfig = 1, kDataset = 2, kEnv = 3, kLearner = 4, kPolicy = 5 };
+enum class Kind : uint8_t { kConfig = 1, kDataset = 2, kEnv = 3, kLearner = 4, kPolicy = 5,
+                          kVecEnv = 6 };
 const char* kind_name(Kind k);
 
 enum class Access { kShared, kExclusive };

@@ -92,8 +92,31 @@ static bool parse_int(const std::string& s, int64_t* out) {
   return true;
 }
 
+namespace {
+thread_local OptionCatalog* t_catalog = nullptr;
+}  // namespace
+
+OptionCatalog::OptionCatalog() : outer_(t_catalog) { t_catalog = this; }
+OptionCatalog::~OptionCatalog() { t_catalog = outer_; }
+
+std::string OptionCatalog::text() const {
+  std::string s;
+  for (const auto& e : entries_) s += (s.empty() ? "" : "; ") + e;
+  return s;
+}
+
+void OptionCatalog::note(const std::string& key, const std::string& def,
+                         const std::string& range) {
+  if (t_catalog == nullptr) return;
+  for (const auto& e : t_catalog->entries_)
+    if (e.compare(0, key.size() + 1, key + "=") == 0) return;
+  t_catalog->entries_.push_back(key + "=" + def + (range.empty() ? "" : " " + range));
+}
+
 double ConfigReader::get_double(const std::string& key, double def, double lo, double hi) {
   known_.insert(key);
+  OptionCatalog::note(key, shortest_double_text(def),
+                      "[" + shortest_double_text(lo) + ".." + shortest_double_text(hi) + "]");
   double v = def;
   auto it = cfg_.find(key);
   if (it != cfg_.end()) {
@@ -110,6 +133,8 @@ double ConfigReader::get_double(const std::string& key, double def, double lo, d
 
 int64_t ConfigReader::get_int(const std::string& key, int64_t def, int64_t lo, int64_t hi) {
   known_.insert(key);
+  OptionCatalog::note(key, std::to_string(def),
+                      "[" + std::to_string(lo) + ".." + std::to_string(hi) + "]");
   int64_t v = def;
   auto it = cfg_.find(key);
   if (it != cfg_.end()) {
@@ -127,6 +152,7 @@ int64_t ConfigReader::get_int(const std::string& key, int64_t def, int64_t lo, i
 
 bool ConfigReader::get_bool(const std::string& key, bool def) {
   known_.insert(key);
+  OptionCatalog::note(key, def ? "true" : "false", "(true|false)");
   bool v = def;
   auto it = cfg_.find(key);
   if (it != cfg_.end()) {
@@ -145,6 +171,7 @@ bool ConfigReader::get_bool(const std::string& key, bool def) {
 
 std::string ConfigReader::get_string(const std::string& key, const std::string& def) {
   known_.insert(key);
+  OptionCatalog::note(key, def.empty() ? "\"\"" : def, "");
   auto it = cfg_.find(key);
   std::string v = it != cfg_.end() ? it->second : def;
   resolved_[key] = v;
@@ -153,6 +180,9 @@ std::string ConfigReader::get_string(const std::string& key, const std::string& 
 
 std::string ConfigReader::get_choice(const std::string& key, const std::string& def,
                                      const std::vector<std::string>& choices) {
+  std::string alternatives;
+  for (const auto& c : choices) alternatives += (alternatives.empty() ? "" : "|") + c;
+  OptionCatalog::note(key, def, "(" + alternatives + ")");
   std::string v = get_string(key, def);
   for (const auto& c : choices)
     if (c == v) return v;
@@ -178,6 +208,11 @@ std::vector<int64_t> ConfigReader::get_int_list(const std::string& key,
                                                 const std::vector<int64_t>& def,
                                                 int64_t lo, int64_t hi) {
   known_.insert(key);
+  {
+    std::string d;
+    for (auto x : def) d += (d.empty() ? "" : ",") + std::to_string(x);
+    OptionCatalog::note(key, d.empty() ? "none" : d, "");
+  }
   std::vector<int64_t> v = def;
   auto it = cfg_.find(key);
   if (it != cfg_.end()) {
@@ -203,6 +238,11 @@ std::vector<int64_t> ConfigReader::get_int_list(const std::string& key,
 std::vector<double> ConfigReader::get_double_list(const std::string& key,
                                                   const std::vector<double>& def) {
   known_.insert(key);
+  {
+    std::string d;
+    for (auto x : def) d += (d.empty() ? "" : ",") + shortest_double_text(x);
+    OptionCatalog::note(key, d.empty() ? "\"\"" : d, "");
+  }
   std::vector<double> v = def;
   auto it = cfg_.find(key);
   if (it != cfg_.end()) {

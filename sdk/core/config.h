@@ -27,6 +27,26 @@ std::string config_to_text(const Config& cfg);
 // Reads typed values from a Config on behalf of `owner` (e.g. "learner 'bc'").
 // Every get_* records the key as known; finish() throws LFD_E_CONFIG for any
 // key that was set but never asked for, listing the known keys.
+// While one is alive on a thread, every ConfigReader on that thread records
+// each option it is asked for as "key=default [lo..hi]" or
+// "key=default (a|b)", first ask wins; lfd_env_describe builds a task with
+// default options under one to list them.
+class OptionCatalog {
+ public:
+  OptionCatalog();
+  ~OptionCatalog();
+  OptionCatalog(const OptionCatalog&) = delete;
+  OptionCatalog& operator=(const OptionCatalog&) = delete;
+  // The entries joined with "; ".
+  std::string text() const;
+  // Called by ConfigReader.
+  static void note(const std::string& key, const std::string& def, const std::string& range);
+
+ private:
+  std::vector<std::string> entries_;
+  OptionCatalog* outer_;
+};
+
 class ConfigReader {
  public:
   ConfigReader(const Config& cfg, std::string owner);

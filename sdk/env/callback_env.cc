@@ -1,9 +1,13 @@
 #include "env/callback_env.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
+#include <string>
+#include <vector>
 
 #include "core/error.h"
+#include "core/thread_error.h"
 
 namespace lfd {
 
@@ -53,10 +57,17 @@ class CallbackEnv : public Env {
     check("set_state", [&] { return cb_.set_state(state, obs, user_); });
   }
 
+  void do_expert_act(const float* obs, float* act) override {
+    if (cb_.expert_act == nullptr) Env::do_expert_act(obs, act);
+    check("expert_act", [&] { return cb_.expert_act(obs, act, user_); });
+  }
+
  private:
   template <typename F>
   void check(const char* which, F&& call) {
     int32_t rc;
+    // A callback may leave its reason with lfd_set_error before failing.
+    clear_thread_error();
     try {
       rc = call();
     } catch (...) {
@@ -64,9 +75,14 @@ class CallbackEnv : public Env {
            "env callback '%s' of '%s' threw a C++ exception; callbacks must return a non-zero "
            "status instead", which, spec_.name.c_str());
     }
-    if (rc != 0)
-      fail(LFD_E_CALLBACK, "env callback '%s' of '%s' returned %d", which, spec_.name.c_str(),
-           static_cast<int>(rc));
+    if (rc != 0) {
+      const std::string reason = thread_error();
+      if (reason.empty())
+        fail(LFD_E_CALLBACK, "env callback '%s' of '%s' returned %d", which, spec_.name.c_str(),
+             static_cast<int>(rc));
+      fail(LFD_E_CALLBACK, "env callback '%s' of '%s' returned %d: %s", which,
+           spec_.name.c_str(), static_cast<int>(rc), reason.c_str());
+    }
   }
 
   lfd_env_callbacks cb_;
@@ -80,17 +96,49 @@ void check_bounds(const float* b, uint32_t n, const char* field) {
            std::isnan(b[i]) ? "NaN" : "infinite");
 }
 
+// The named observation fields of cb (checked: names 1..LFD_NAME_MAX-1
+// bytes, distinct, each field inside obs_dim).
+std::vector<ObsField> read_fields(const lfd_env_callbacks& cb) {
+  std::vector<ObsField> fields;
+  if (cb.num_fields == 0) return fields;
+  if (cb.num_fields > cb.obs_dim)
+    fail(LFD_E_INVALID_ARGUMENT, "cb->num_fields is %u; expected at most obs_dim = %u",
+         cb.num_fields, cb.obs_dim);
+  if (cb.field_names == nullptr || cb.field_offsets == nullptr || cb.field_sizes == nullptr)
+    fail(LFD_E_INVALID_ARGUMENT,
+         "cb->num_fields is %u but field_names, field_offsets or field_sizes is NULL",
+         cb.num_fields);
+  for (uint32_t i = 0; i < cb.num_fields; ++i) {
+    const char* name = cb.field_names[i];
+    const size_t len = name == nullptr ? 0 : std::strlen(name);
+    if (len == 0 || len >= LFD_NAME_MAX)
+      fail(LFD_E_INVALID_ARGUMENT, "cb->field_names[%u] has %zu bytes; expected 1..%d", i, len,
+           LFD_NAME_MAX - 1);
+    const uint64_t end = uint64_t{cb.field_offsets[i]} + cb.field_sizes[i];
+    if (cb.field_sizes[i] == 0 || end > cb.obs_dim)
+      fail(LFD_E_INVALID_ARGUMENT,
+           "field '%s' covers [%u, %llu) of the observation; expected a non-empty range inside "
+           "obs_dim = %u",
+           name, cb.field_offsets[i], static_cast<unsigned long long>(end), cb.obs_dim);
+    for (const ObsField& f : fields)
+      if (f.name == name) fail(LFD_E_INVALID_ARGUMENT, "field '%s' is given twice", name);
+    fields.push_back(ObsField{std::string(name, len), cb.field_offsets[i], cb.field_sizes[i]});
+  }
+  return fields;
+}
+
 }  // namespace
 
 std::unique_ptr<Env> make_callback_env(const lfd_env_callbacks& in, void* user) {
-  if (in.struct_size < sizeof(lfd_env_callbacks))
+  if (in.struct_size < LFD_ENV_CALLBACKS_V1_SIZE)
     fail(LFD_E_INVALID_ARGUMENT,
          "cb->struct_size is %u; expected at least %zu (sizeof(lfd_env_callbacks))",
-         in.struct_size, sizeof(lfd_env_callbacks));
-  // A larger struct_size comes from a newer header: only the fields known
-  // here are read.
-  lfd_env_callbacks cb;
-  std::memcpy(&cb, &in, sizeof cb);
+         in.struct_size, static_cast<size_t>(LFD_ENV_CALLBACKS_V1_SIZE));
+  // A smaller struct_size comes from the 1.0 header (the later fields stay
+  // zero); a larger one from a newer header: only the fields known here are
+  // read.
+  lfd_env_callbacks cb{};
+  std::memcpy(&cb, &in, std::min<size_t>(in.struct_size, sizeof cb));
   if (cb.reset == nullptr) fail(LFD_E_INVALID_ARGUMENT, "cb->reset is NULL; it is required");
   if (cb.step == nullptr) fail(LFD_E_INVALID_ARGUMENT, "cb->step is NULL; it is required");
   if (cb.obs_dim < 1 || cb.obs_dim > kMaxDim)
@@ -153,10 +201,13 @@ std::unique_ptr<Env> make_callback_env(const lfd_env_callbacks& in, void* user) 
     fail(LFD_E_INVALID_ARGUMENT, "cb->state_dim is %u; expected at most %u", cb.state_dim,
          kMaxStateDim);
   spec.state_dim = has_state ? cb.state_dim : 0;
-  spec.has_expert = false;
+  spec.has_expert = cb.expert_act != nullptr;
+  spec.fields = read_fields(cb);
   // The env keeps its own copies; the host's arrays may go away.
   cb.action_low = cb.action_high = nullptr;
   cb.name = nullptr;
+  cb.field_names = nullptr;
+  cb.field_offsets = cb.field_sizes = nullptr;
   return std::make_unique<CallbackEnv>(std::move(spec), cb, user);
 }
 

@@ -78,6 +78,12 @@ std::unique_ptr<Env> make_env(const std::string& spec, const Config& cfg);
 
 // Names ("builtin:point_reach", ...) of the built-in tasks.
 std::vector<std::string> builtin_env_names();
+// The built-in names, then "prefix:task" for every task of every adapter
+// library that loads.
+std::vector<std::string> env_names();
+// The option description of a task (lfd_env_describe); the spec's options
+// are ignored.
+std::string describe_env(const std::string& spec);
 
 }  // namespace lfd
 

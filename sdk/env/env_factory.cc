@@ -1,6 +1,7 @@
 #include "env/env_factory.h"
 
 #include "core/error.h"
+#include "env/adapter_loader.h"
 #include "env/builtin_registry.h"
 
 namespace lfd {
@@ -47,20 +48,33 @@ ParsedEnvSpec parse_env_spec(const std::string& spec) {
   return p;
 }
 
-std::unique_ptr<Env> make_adapter_env(const std::string& prefix, const std::string& name,
-                                      const Config& options) {
-  fail(LFD_E_UNSUPPORTED,
-       "environment '%s:%s' needs the adapter library liblfd_%s.so, which is not available "
-       "in this build",
-       prefix.c_str(), name.c_str(), prefix.c_str());
-}
-
 std::unique_ptr<Env> make_env(const std::string& spec, const Config& cfg) {
   ParsedEnvSpec p = parse_env_spec(spec);
   Config merged = cfg;
   for (const auto& kv : p.options) merged[kv.first] = kv.second;
   if (p.prefix == "builtin") return make_builtin_env(p.name, merged);
   return make_adapter_env(p.prefix, p.name, merged);
+}
+
+std::string describe_env(const std::string& spec) {
+  ParsedEnvSpec p = parse_env_spec(spec);
+  if (p.prefix != "builtin") return describe_adapter_task(p.prefix, p.name);
+  OptionCatalog catalog;
+  make_builtin_env(p.name, Config());
+  return catalog.text();
+}
+
+std::vector<std::string> env_names() {
+  std::vector<std::string> names = builtin_env_names();
+  for (const std::string& prefix : installed_adapter_prefixes()) {
+    try {
+      for (const std::string& t : load_adapter(prefix).tasks) names.push_back(prefix + ":" + t);
+    } catch (const Error&) {
+      // A library that does not load is left out of the list; creating one of
+      // its envs reports why.
+    }
+  }
+  return names;
 }
 
 std::vector<std::string> builtin_env_names() {

@@ -23,8 +23,6 @@ ParsedEnvSpec parse_env_spec(const std::string& spec);
 
 // The one place adapter libraries (liblfd_PREFIX.so) will be loaded. This
 // build has none: always throws LFD_E_UNSUPPORTED naming the library.
-std::unique_ptr<Env> make_adapter_env(const std::string& prefix, const std::string& name,
-                                      const Config& options);
 
 }  // namespace lfd
 

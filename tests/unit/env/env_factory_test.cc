@@ -101,11 +101,12 @@ TEST(EnvFactoryTest, BadValuesAreConfigErrors) {
 }
 
 TEST(EnvFactoryTest, OtherPrefixesNeedAnAdapter) {
-  EXPECT_LFD_ERROR(make_env("mujoco:hopper", {}), LFD_E_UNSUPPORTED,
-                   "environment 'mujoco:hopper' needs the adapter library liblfd_mujoco.so, "
-                   "which is not available in this build");
-  EXPECT_LFD_ERROR(make_env("bullet:cartpole?x=1", {}), LFD_E_UNSUPPORTED,
-                   "environment 'bullet:cartpole' needs the adapter library liblfd_bullet.so");
+  // The unit-test binary has no adapter beside it.
+  EXPECT_LFD_ERROR(make_env("nosuchsim:hopper", {}), LFD_E_UNSUPPORTED,
+                   "env prefix 'nosuchsim:' needs the adapter library liblfd_nosuchsim.so, which "
+                   "was not found in");
+  EXPECT_LFD_ERROR(make_env("nosuchsim:cartpole?x=1", {}), LFD_E_UNSUPPORTED,
+                   "set LFD_ADAPTER_PATH to the directory that holds it");
 }
 
 }  // namespace

@@ -1,0 +1,135 @@
+#include "adapter_env.h"
+
+#include <memory>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "adapter_error.h"
+
+namespace lfd_adapter {
+
+void AdapterEnv::get_state(double*) {
+  raise(LFD_E_UNSUPPORTED, "%s has no state access", shape().name.c_str());
+}
+
+void AdapterEnv::set_state(const double*, float*) {
+  raise(LFD_E_UNSUPPORTED, "%s has no state access", shape().name.c_str());
+}
+
+void AdapterEnv::expert_act(const float*, float*) {
+  raise(LFD_E_UNSUPPORTED, "%s has no scripted expert", shape().name.c_str());
+}
+
+lfd_status report_current_exception(const char* fn) noexcept {
+  try {
+    throw;
+  } catch (const AdapterError& e) {
+    try {
+      if (fn == nullptr || *fn == '\0') return lfd_set_error(e.code(), e.what());
+      return lfd_set_error(e.code(), (std::string(fn) + ": " + e.what()).c_str());
+    } catch (...) {
+      return lfd_set_error(e.code(), e.what());
+    }
+  } catch (const std::bad_alloc&) {
+    return lfd_set_error(LFD_E_OUT_OF_MEMORY, "out of memory");
+  } catch (const std::exception& e) {
+    return lfd_set_error(LFD_E_INTERNAL, e.what());
+  } catch (...) {
+    return lfd_set_error(LFD_E_INTERNAL, "unknown internal error in an adapter");
+  }
+}
+
+namespace {
+
+// The callbacks: `user` is the AdapterEnv. A non-zero return makes liblfd
+// fail the call with LFD_E_CALLBACK, quoting the message set here.
+struct Holder;
+AdapterEnv* self(void* user);
+
+int32_t cb_reset(uint64_t seed, float* obs, void* user) {
+  return exported(nullptr, [&] { self(user)->reset(seed, obs); });
+}
+
+int32_t cb_step(const float* act, float* obs, float* reward, uint32_t* flags, void* user) {
+  return exported(nullptr, [&] { self(user)->step(act, obs, reward, flags); });
+}
+
+int32_t cb_get_state(double* state, void* user) {
+  return exported(nullptr, [&] { self(user)->get_state(state); });
+}
+
+int32_t cb_set_state(const double* state, float* obs, void* user) {
+  return exported(nullptr, [&] { self(user)->set_state(state, obs); });
+}
+
+int32_t cb_expert(const float* obs, float* act, void* user) {
+  return exported(nullptr, [&] { self(user)->expert_act(obs, act); });
+}
+
+void cb_destroy(void* user);
+
+// What the callbacks' user pointer holds: the env and the field tables the
+// callbacks point into.
+struct Holder {
+  explicit Holder(std::unique_ptr<AdapterEnv> e) : env(std::move(e)) {
+    for (const Field& f : env->shape().fields) {
+      names.push_back(f.name.c_str());
+      offsets.push_back(f.offset);
+      sizes.push_back(f.size);
+    }
+  }
+  std::unique_ptr<AdapterEnv> env;
+  std::vector<const char*> names;
+  std::vector<uint32_t> offsets;
+  std::vector<uint32_t> sizes;
+};
+
+AdapterEnv* self(void* user) { return static_cast<Holder*>(user)->env.get(); }
+void cb_destroy(void* user) { delete static_cast<Holder*>(user); }
+
+}  // namespace
+
+void* fill_callbacks(std::unique_ptr<AdapterEnv> env, lfd_env_callbacks* cb) {
+  auto holder = std::make_unique<Holder>(std::move(env));
+  const EnvShape& s = holder->env->shape();
+  lfd_env_callbacks c{};
+  c.struct_size = sizeof(lfd_env_callbacks);
+  c.obs_dim = s.obs_dim;
+  c.act_dim = s.act_dim;
+  c.action_kind = LFD_SPACE_BOX;
+  c.n_actions = 0;
+  c.horizon = s.horizon;
+  c.state_dim = s.state_dim;
+  c.action_low = s.low.empty() ? nullptr : s.low.data();
+  c.action_high = s.high.empty() ? nullptr : s.high.data();
+  c.name = s.name.c_str();
+  c.reset = cb_reset;
+  c.step = cb_step;
+  c.get_state = s.state_dim > 0 ? cb_get_state : nullptr;
+  c.set_state = s.state_dim > 0 ? cb_set_state : nullptr;
+  c.destroy = cb_destroy;
+  c.num_fields = static_cast<uint32_t>(holder->names.size());
+  c.field_names = holder->names.empty() ? nullptr : holder->names.data();
+  c.field_offsets = holder->offsets.empty() ? nullptr : holder->offsets.data();
+  c.field_sizes = holder->sizes.empty() ? nullptr : holder->sizes.data();
+  c.expert_act = s.has_expert ? cb_expert : nullptr;
+  *cb = c;
+  return holder.release();
+}
+
+void make_env_handle(std::unique_ptr<AdapterEnv> env, lfd_env** out) {
+  if (out == nullptr) raise(LFD_E_INVALID_ARGUMENT, "argument 'out' is NULL");
+  lfd_env_callbacks cb;
+  void* user = fill_callbacks(std::move(env), &cb);
+  lfd_env* handle = nullptr;
+  const lfd_status rc = lfd_env_create_callbacks(&cb, user, &handle);
+  if (rc != LFD_OK) {
+    std::string msg = lfd_last_error();
+    cb.destroy(user);
+    throw AdapterError(rc, msg);
+  }
+  *out = handle;
+}
+
+}  // namespace lfd_adapter

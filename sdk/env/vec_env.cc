@@ -1,0 +1,166 @@
+#include "env/vec_env.h"
+
+#include <algorithm>
+
+#include "core/error.h"
+
+namespace lfd {
+
+uint64_t episode_seed(uint64_t seed, uint32_t index, uint64_t episode) {
+  // splitmix64 finalizer over an injective-enough combination.
+  auto mix = [](uint64_t z) {
+    z += 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  };
+  return mix(mix(mix(seed) ^ (uint64_t{index} + 1)) ^ episode);
+}
+
+// ---- ParallelFor
+
+ParallelFor::ParallelFor(uint32_t num_threads) : num_threads_(std::max(1u, num_threads)) {
+  for (uint32_t t = 1; t < num_threads_; ++t) threads_.emplace_back([this, t] { worker(t); });
+}
+
+ParallelFor::~ParallelFor() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+    generation_.fetch_add(1, std::memory_order_release);
+  }
+  wake_.notify_all();
+  for (auto& t : threads_) t.join();
+}
+
+namespace {
+// Slice t of [0, n) split into k nearly equal contiguous parts.
+void slice(uint32_t n, uint32_t k, uint32_t t, uint32_t* b, uint32_t* e) {
+  *b = static_cast<uint32_t>(uint64_t{n} * t / k);
+  *e = static_cast<uint32_t>(uint64_t{n} * (t + 1) / k);
+}
+}  // namespace
+
+void ParallelFor::run(uint32_t n, const std::function<void(uint32_t, uint32_t)>& fn) {
+  if (num_threads_ == 1 || n <= 1) {
+    fn(0, n);
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    job_ = &fn;
+    n_ = n;
+    pending_.store(num_threads_ - 1, std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_release);
+  }
+  wake_.notify_all();
+  uint32_t b, e;
+  slice(n, num_threads_, 0, &b, &e);
+  fn(b, e);
+  // The workers' slices take about as long as ours: spin briefly, then yield.
+  for (int spins = 0; pending_.load(std::memory_order_acquire) != 0; ++spins)
+    if (spins > 2000) std::this_thread::yield();
+}
+
+void ParallelFor::worker(uint32_t id) {
+  uint64_t seen = 0;
+  for (;;) {
+    // Spin a little for the next job (steps come back to back), then sleep.
+    uint64_t g = generation_.load(std::memory_order_acquire);
+    for (int spins = 0; g == seen && spins < 20000; ++spins) {
+      g = generation_.load(std::memory_order_acquire);
+    }
+    const std::function<void(uint32_t, uint32_t)>* job;
+    uint32_t n;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return stop_ || generation_.load() != seen; });
+      if (stop_) return;
+      seen = generation_.load();
+      job = job_;
+      n = n_;
+    }
+    uint32_t b, e;
+    slice(n, num_threads_, id, &b, &e);
+    (*job)(b, e);
+    pending_.fetch_sub(1, std::memory_order_acq_rel);
+  }
+}
+
+// ---- VecEnv
+
+VecEnv::VecEnv(std::vector<std::unique_ptr<Env>> envs, uint32_t num_threads)
+    : envs_(std::move(envs)),
+      pool_(std::min<uint32_t>(std::max(1u, num_threads),
+                               std::max<uint32_t>(1, static_cast<uint32_t>(envs_.size())))) {
+  if (envs_.empty()) fail(LFD_E_INVALID_ARGUMENT, "a vector env needs at least one env");
+  const EnvSpec& s = envs_[0]->spec();
+  for (const auto& e : envs_)
+    if (e->spec().obs_dim != s.obs_dim || e->spec().act_space.dim != s.act_space.dim ||
+        e->spec().act_space.kind != s.act_space.kind)
+      fail(LFD_E_INVALID_ARGUMENT, "the envs of a vector env must share one spec ('%s' vs '%s')",
+           s.name.c_str(), e->spec().name.c_str());
+  episodes_.assign(envs_.size(), 0);
+  errors_.resize(envs_.size());
+}
+
+void VecEnv::for_each_env(const std::function<void(uint32_t)>& fn) {
+  std::fill(errors_.begin(), errors_.end(), nullptr);
+  pool_.run(size(), [&](uint32_t b, uint32_t e) {
+    for (uint32_t i = b; i < e; ++i) {
+      try {
+        fn(i);
+      } catch (...) {
+        errors_[i] = std::current_exception();
+      }
+    }
+  });
+  for (const auto& err : errors_)
+    if (err) {
+      ready_ = false;
+      std::rethrow_exception(err);
+    }
+}
+
+void VecEnv::reset(uint64_t seed, float* obs) {
+  if (obs == nullptr) fail(LFD_E_INVALID_ARGUMENT, "obs is NULL");
+  ready_ = false;
+  seed_ = seed;
+  const uint32_t od = spec().obs_dim;
+  std::fill(episodes_.begin(), episodes_.end(), 0);
+  for_each_env([&](uint32_t i) {
+    envs_[i]->reset(episode_seed(seed_, i, 0), obs + size_t{i} * od);
+    episodes_[i] = 1;
+  });
+  ready_ = true;
+}
+
+void VecEnv::step(const float* act, float* obs, float* reward, uint32_t* end_flags,
+                  float* final_obs) {
+  if (act == nullptr || obs == nullptr || reward == nullptr || end_flags == nullptr)
+    fail(LFD_E_INVALID_ARGUMENT, "act, obs, reward and end_flags must not be NULL");
+  if (!ready_) fail(LFD_E_STATE, "vector env of '%s' must be reset before step", spec().name.c_str());
+  const uint32_t od = spec().obs_dim;
+  const uint32_t ad = spec().act_space.dim;
+  for (uint32_t i = 0; i < size(); ++i) {
+    try {
+      spec().act_space.validate_action(act + size_t{i} * ad, "act");
+    } catch (const Error& e) {
+      fail(e.code(), "env %u of the vector env: %s", i, e.what());
+    }
+  }
+  for_each_env([&](uint32_t i) {
+    Env& env = *envs_[i];
+    float* o = obs + size_t{i} * od;
+    const StepResult r = env.step(act + size_t{i} * ad, o);
+    reward[i] = r.reward;
+    end_flags[i] = r.end_flags;
+    if (r.end_flags & (LFD_END_TERMINATED | LFD_END_TRUNCATED)) {
+      if (final_obs != nullptr) std::copy(o, o + od, final_obs + size_t{i} * od);
+      env.reset(episode_seed(seed_, i, episodes_[i]), o);
+      ++episodes_[i];
+    }
+  });
+}
+
+}  // namespace lfd

@@ -1,0 +1,88 @@
+// N copies of one env stepped together by a small pool of threads, with
+// auto-reset. Env i's k-th episode is reset with episode_seed(seed, i, k), so
+// trajectories depend on the seed alone, never on the thread count or on
+// which thread ran which env.
+#ifndef LFD_SDK_ENV_VEC_ENV_H_
+#define LFD_SDK_ENV_VEC_ENV_H_
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "env/env.h"
+
+namespace lfd {
+
+// The seed of env `index`'s episode `episode` (a mix of all three).
+uint64_t episode_seed(uint64_t seed, uint32_t index, uint64_t episode);
+
+// A fixed set of worker threads that run one job on contiguous slices of
+// [0, n) and wait for all of them. The calling thread does the first slice.
+class ParallelFor {
+ public:
+  explicit ParallelFor(uint32_t num_threads);  // >= 1; num_threads - 1 workers
+  ~ParallelFor();
+  ParallelFor(const ParallelFor&) = delete;
+  ParallelFor& operator=(const ParallelFor&) = delete;
+
+  uint32_t num_threads() const { return num_threads_; }
+  // Calls fn(begin, end) for slices covering [0, n); returns when all are
+  // done. fn must not throw.
+  void run(uint32_t n, const std::function<void(uint32_t, uint32_t)>& fn);
+
+ private:
+  void worker(uint32_t id);
+
+  uint32_t num_threads_;
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::atomic<uint64_t> generation_{0};
+  std::atomic<uint32_t> pending_{0};
+  const std::function<void(uint32_t, uint32_t)>* job_ = nullptr;
+  uint32_t n_ = 0;
+  bool stop_ = false;
+};
+
+class VecEnv {
+ public:
+  // envs: all with the same spec (checked). num_threads: 1..envs.size().
+  VecEnv(std::vector<std::unique_ptr<Env>> envs, uint32_t num_threads);
+
+  uint32_t size() const { return static_cast<uint32_t>(envs_.size()); }
+  uint32_t num_threads() const { return pool_.num_threads(); }
+  const EnvSpec& spec() const { return envs_[0]->spec(); }
+
+  // Starts episode 0 of every env; obs: size() * obs_dim floats.
+  void reset(uint64_t seed, float* obs);
+  // act: size() * act_dim; writes obs, reward, flags (size() each for the
+  // last two), and final_obs rows of ended envs (final_obs may be NULL).
+  // Every action is validated before any env steps. On an env error the
+  // first failing env's error (lowest index) is thrown and the vector env
+  // must be reset.
+  void step(const float* act, float* obs, float* reward, uint32_t* end_flags, float* final_obs);
+
+  // The env objects, e.g. for state access by a learner.
+  Env& env(uint32_t i) { return *envs_[i]; }
+
+ private:
+  // Runs fn(i) for every env on the pool; rethrows the lowest-index error.
+  void for_each_env(const std::function<void(uint32_t)>& fn);
+
+  std::vector<std::unique_ptr<Env>> envs_;
+  ParallelFor pool_;
+  std::vector<uint64_t> episodes_;  // episodes started per env
+  std::vector<std::exception_ptr> errors_;
+  uint64_t seed_ = 0;
+  bool ready_ = false;
+};
+
+}  // namespace lfd
+
+#endif  // LFD_SDK_ENV_VEC_ENV_H_
