@@ -35,6 +35,23 @@ if(LFD_CAPI_TEST_SOURCES)
   target_compile_options(lfd_capi_tests PRIVATE ${LFD_WARNINGS})
   set_target_properties(lfd_capi_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
   gtest_discover_tests(lfd_capi_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS capi)
+
+  # Fake adapter libraries for the loader tests (capi/adapter_loader_test.cc), in their
+  # own directory, reached through LFD_ADAPTER_PATH.
+  set(fake_dir ${CMAKE_CURRENT_BINARY_DIR}/fake_adapters)
+  foreach(variant "fakesim;" "noentry;FAKE_NO_ENTRY" "wrongabi;FAKE_WRONG_ABI")
+    list(GET variant 0 prefix)
+    list(GET variant 1 define)
+    add_library(lfd_fake_adapter_${prefix} MODULE capi/fake_adapter.c)
+    target_include_directories(lfd_fake_adapter_${prefix} PRIVATE ${CMAKE_SOURCE_DIR}/include)
+    target_compile_definitions(lfd_fake_adapter_${prefix} PRIVATE FAKE_PREFIX="${prefix}" ${define})
+    target_link_libraries(lfd_fake_adapter_${prefix} PRIVATE lfd)
+    set_target_properties(lfd_fake_adapter_${prefix} PROPERTIES
+      PREFIX "" OUTPUT_NAME liblfd_${prefix} SUFFIX ".so"
+      LIBRARY_OUTPUT_DIRECTORY ${fake_dir} C_VISIBILITY_PRESET hidden)
+    add_dependencies(lfd_capi_tests lfd_fake_adapter_${prefix})
+  endforeach()
+  target_compile_definitions(lfd_capi_tests PRIVATE LFD_FAKE_ADAPTER_DIR="${fake_dir}")
 endif()
 
 # Adapter tests: tests/<adapter>/*_test.cc link the adapter's implementation

@@ -106,7 +106,7 @@ if(TARGET sample_record_and_clone AND TARGET sample_dlopen_host)
   # Refusals: exit status 2 and the reason. A table version the library does not serve:
   add_test(NAME samples.dlopen_host_refuses_abi
     COMMAND ${expect} 2 "refusing: .*does not serve function-table version [0-9]+"
-            $<TARGET_FILE:sample_dlopen_host> --library ${lib} --abi-version 2
+            $<TARGET_FILE:sample_dlopen_host> --library ${lib} --abi-version 99
             ${out}/policy.lfdp)
   # Impostor libraries: a newer and an older major version, a short table, no
   # lfd_get_api, and no file at all. (An older minor of the same major cannot be faked

@@ -16,6 +16,8 @@
    released they never change, even when later versions append slots. */
 #define LFD_ABI_V1_TABLE_SIZE 528
 #define LFD_ABI_V1_LAST_SLOT policy_metadata_key
+#define LFD_ABI_V2_TABLE_SIZE 592
+#define LFD_ABI_V2_LAST_SLOT set_error
 
 /* S(type, size) */
 #define LFD_ABI_STRUCT_SIZES(S)  \
@@ -23,7 +25,7 @@
   S(lfd_level_info, 56)          \
   S(lfd_episode_info, 24)        \
   S(struct lfd_env_info, 168)    \
-  S(lfd_env_callbacks, 96)       \
+  S(lfd_env_callbacks, 136)      \
   S(lfd_progress, 56)            \
   S(lfd_record_options, 32)      \
   S(lfd_train_report, 56)        \
@@ -88,6 +90,11 @@
   F(lfd_env_callbacks, get_state, 72, lfd_abi_fnptr)      \
   F(lfd_env_callbacks, set_state, 80, lfd_abi_fnptr)      \
   F(lfd_env_callbacks, destroy, 88, lfd_abi_fnptr)        \
+  F(lfd_env_callbacks, num_fields, 96, uint32_t)          \
+  F(lfd_env_callbacks, field_names, 104, const char* const*) \
+  F(lfd_env_callbacks, field_offsets, 112, const uint32_t*) \
+  F(lfd_env_callbacks, field_sizes, 120, const uint32_t*) \
+  F(lfd_env_callbacks, expert_act, 128, lfd_abi_fnptr)    \
   F(lfd_progress, struct_size, 0, uint32_t)               \
   F(lfd_progress, reserved, 4, uint32_t)                  \
   F(lfd_progress, done, 8, uint64_t)                      \
@@ -130,9 +137,9 @@
   F(lfd_api, struct_size, 0, uint32_t)                    \
   F(lfd_api, abi_version, 4, uint32_t)
 
-/* T(member, exported function, offset): the slots of the version-1 function table, in
-   order. Appending a version-2 slot adds a line to a separate LFD_ABI_API_V2 list. */
-#define LFD_ABI_API_V1(T)                                            \
+/* T(member, exported function, offset): every slot of the function table, in order:
+   version 1 through policy_metadata_key, then version 2. A new version only appends. */
+#define LFD_ABI_API_SLOTS(T)                                            \
   T(version, lfd_version, 8)                                         \
   T(abi_version_fn, lfd_abi_version, 16)                             \
   T(status_name, lfd_status_name, 24)                                \
@@ -197,7 +204,15 @@
   T(dataset_field, lfd_dataset_field, 496)                           \
   T(dataset_metadata_key, lfd_dataset_metadata_key, 504)             \
   T(env_list, lfd_env_list, 512)                                     \
-  T(policy_metadata_key, lfd_policy_metadata_key, 520)
+  T(policy_metadata_key, lfd_policy_metadata_key, 520)               \
+  T(config_key, lfd_config_key, 528)                                 \
+  T(env_describe, lfd_env_describe, 536)                             \
+  T(vec_env_create, lfd_vec_env_create, 544)                         \
+  T(vec_env_reset, lfd_vec_env_reset, 552)                           \
+  T(vec_env_step, lfd_vec_env_step, 560)                             \
+  T(vec_env_info, lfd_vec_env_info, 568)                             \
+  T(vec_env_destroy, lfd_vec_env_destroy, 576)                       \
+  T(set_error, lfd_set_error, 584)
 
 /* M(macro, value): macro values are part of the ABI (they are compiled into hosts). */
 #define LFD_ABI_MACROS(M)                                                       \
@@ -230,6 +245,7 @@
   M(LFD_END_SUCCESS, 0x4u)                                                      \
   M(LFD_END_SIM_FAILURE, 0x8u)                                                  \
   M(LFD_NAME_MAX, 128)                                                          \
+  M(LFD_ENV_CALLBACKS_V1_SIZE, 96)                                              \
   M(LFD_ACT_MEAN, 0)                                                            \
   M(LFD_ACT_ARGMAX, 1)                                                          \
   M(LFD_ACT_PROCEDURE, 2)

@@ -14,14 +14,19 @@
 int main(void) {
   int failures = 0;
   int slots = 0;
-  const lfd_api* api = lfd_get_api(1);
+  const lfd_api* api = lfd_get_api(LFD_ABI_VERSION);
   if (api == NULL) {
-    printf("FAIL: lfd_get_api(1) returned NULL: %s\n", lfd_last_error());
+    printf("FAIL: lfd_get_api(LFD_ABI_VERSION) returned NULL: %s\n", lfd_last_error());
     return 1;
   }
-  if (api->struct_size < LFD_ABI_V1_TABLE_SIZE) {
-    printf("FAIL: version-1 table has struct_size %lu, expected at least %d\n",
-           (unsigned long)api->struct_size, LFD_ABI_V1_TABLE_SIZE);
+  if (api->struct_size < LFD_ABI_V2_TABLE_SIZE) {
+    printf("FAIL: version-2 table has struct_size %lu, expected at least %d\n",
+           (unsigned long)api->struct_size, LFD_ABI_V2_TABLE_SIZE);
+    return 1;
+  }
+  if (lfd_get_api(1) == NULL || lfd_get_api(1)->struct_size != LFD_ABI_V1_TABLE_SIZE) {
+    printf("FAIL: lfd_get_api(1) must serve the version-1 table of %d bytes\n",
+           LFD_ABI_V1_TABLE_SIZE);
     return 1;
   }
 #define LFD_SLOT_CHECK(member, fn, offset)                                            \
@@ -33,7 +38,7 @@ int main(void) {
     printf("FAIL: slot %s (offset %d) does not point at %s\n", #member, offset, #fn); \
     ++failures;                                                                       \
   }
-  LFD_ABI_API_V1(LFD_SLOT_CHECK)
+  LFD_ABI_API_SLOTS(LFD_SLOT_CHECK)
 
   /* The table works: a call through it behaves like the direct call. */
   if (strcmp(api->status_name(LFD_E_FORMAT), "LFD_E_FORMAT") != 0) {

@@ -14,13 +14,13 @@
 LFD_API uint32_t lfd_version(void) { return LFD_VERSION_NUMBER; }
 #else
 static uint32_t fake_version(void) { return FAKE_VERSION; }
-static uint32_t fake_abi_version(void) { return 1; }
+static uint32_t fake_abi_version(void) { return LFD_ABI_VERSION; }
 
 LFD_API const lfd_api* lfd_get_api(uint32_t abi_version) {
   static lfd_api table;
-  if (abi_version != 1) return NULL;
+  if (abi_version < 1 || abi_version > LFD_ABI_VERSION) return NULL;
   table.struct_size = FAKE_TABLE_SIZE;
-  table.abi_version = 1;
+  table.abi_version = abi_version;
   table.version = fake_version;
   table.abi_version_fn = fake_abi_version;
   return &table;

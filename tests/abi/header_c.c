@@ -36,13 +36,16 @@ static void compile_time_checks(void) {
   LFD_ABI_STRUCT_FIELDS(LFD_FIELD)
 #define LFD_SLOT(member, fn, offset) \
   LFD_CHECK(offsetof(lfd_api, member) == (offset), "offsetof(lfd_api, " #member ") == " #offset);
-  LFD_ABI_API_V1(LFD_SLOT)
+  LFD_ABI_API_SLOTS(LFD_SLOT)
   /* The last version-1 slot ends the version-1 table. */
   LFD_CHECK(
       offsetof(lfd_api, LFD_ABI_V1_LAST_SLOT) + sizeof(void (*)(void)) == LFD_ABI_V1_TABLE_SIZE,
       "version-1 table size");
-#if LFD_ABI_VERSION == 1
-  LFD_CHECK(sizeof(lfd_api) == LFD_ABI_V1_TABLE_SIZE, "sizeof(lfd_api) for version 1");
+  LFD_CHECK(
+      offsetof(lfd_api, LFD_ABI_V2_LAST_SLOT) + sizeof(void (*)(void)) == LFD_ABI_V2_TABLE_SIZE,
+      "version-2 table size");
+#if LFD_ABI_VERSION == 2
+  LFD_CHECK(sizeof(lfd_api) == LFD_ABI_V2_TABLE_SIZE, "sizeof(lfd_api) for version 2");
 #endif
 #endif
   LFD_CHECK(sizeof(lfd_api) >= LFD_ABI_V1_TABLE_SIZE, "the table only grows");
@@ -61,7 +64,7 @@ static void slot_types_match_functions(void) {
   lfd_get_api_fn get_api = NULL;
   memset(&table, 0, sizeof table);
 #define LFD_SLOT_TYPE(member, fn, offset) (void)sizeof(1 ? table.member : &fn);
-  LFD_ABI_API_V1(LFD_SLOT_TYPE)
+  LFD_ABI_API_SLOTS(LFD_SLOT_TYPE)
   (void)sizeof(1 ? get_api : &lfd_get_api);
   (void)get_api;
 }

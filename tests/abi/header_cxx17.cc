@@ -36,7 +36,7 @@ LFD_ABI_STRUCT_FIELDS(LFD_FIELD)
 #define LFD_SLOT(member, fn, offset)                   \
   static_assert(offsetof(lfd_api, member) == (offset), \
                 "offsetof(lfd_api, " #member ") == " #offset);
-LFD_ABI_API_V1(LFD_SLOT)
+LFD_ABI_API_SLOTS(LFD_SLOT)
 static_assert(offsetof(lfd_api, LFD_ABI_V1_LAST_SLOT) + sizeof(void (*)()) == LFD_ABI_V1_TABLE_SIZE,
               "version-1 table size");
 #if LFD_ABI_VERSION == 1
@@ -50,7 +50,7 @@ static_assert(sizeof(lfd_api) >= LFD_ABI_V1_TABLE_SIZE, "the table only grows");
 #define LFD_SLOT_TYPE(member, fn, offset)                                      \
   static_assert(std::is_same<decltype(lfd_api::member), decltype(&fn)>::value, \
                 "lfd_api::" #member " has the type of &" #fn);
-LFD_ABI_API_V1(LFD_SLOT_TYPE)
+LFD_ABI_API_SLOTS(LFD_SLOT_TYPE)
 static_assert(std::is_same<lfd_get_api_fn, decltype(&lfd_get_api)>::value, "lfd_get_api_fn");
 
 // The callback signatures of lfd_env_callbacks, spelled out.
@@ -68,6 +68,9 @@ static_assert(std::is_same<decltype(lfd_env_callbacks::set_state),
               "set_state");
 static_assert(std::is_same<decltype(lfd_env_callbacks::destroy), void (*)(void*)>::value,
               "destroy");
+static_assert(std::is_same<decltype(lfd_env_callbacks::expert_act),
+                           int32_t (*)(const float*, float*, void*)>::value,
+              "expert_act");
 static_assert(std::is_same<lfd_log_fn, void (*)(int32_t, const char*, void*)>::value, "log");
 static_assert(std::is_same<lfd_progress_fn, int32_t (*)(const lfd_progress*, void*)>::value,
               "progress");

@@ -399,6 +399,63 @@ TEST(Callbacks, InvalidCallbackTablesAreRefusedNamingTheField) {
   EXPECT_EQ(host.destroyed, 0);
 }
 
+int32_t host_expert(const float* obs, float* act, void*) {
+  act[0] = 1.0f - obs[0];
+  return 0;
+}
+
+TEST(Callbacks, FieldsAndExpertOfVersion2AreUsed) {
+  HostEnv host;
+  lfd_env_callbacks cb = host_callbacks();
+  const char* names[] = {"x"};
+  const uint32_t offsets[] = {0}, sizes[] = {1};
+  cb.num_fields = 1;
+  cb.field_names = names;
+  cb.field_offsets = offsets;
+  cb.field_sizes = sizes;
+  cb.expert_act = host_expert;
+  lfd_env* env = nullptr;
+  ASSERT_LFD_OK(lfd_env_create_callbacks(&cb, &host, &env));
+  struct lfd_env_info info = LFD_ENV_INFO_INIT;
+  ASSERT_LFD_OK(lfd_env_info(env, &info));
+  EXPECT_EQ(info.num_fields, 1u);
+  EXPECT_EQ(info.has_expert, 1u);
+  char name[LFD_NAME_MAX];
+  ASSERT_LFD_OK(lfd_env_field(env, 0, name, nullptr, nullptr));
+  EXPECT_STREQ(name, "x");
+  float obs[1] = {0.25f}, act[1] = {0};
+  ASSERT_LFD_OK(lfd_env_expert_act(env, obs, act));
+  EXPECT_FLOAT_EQ(act[0], 0.75f);
+  lfd_env_destroy(env);
+
+  // A field outside the observation, or a name missing, is refused.
+  const uint32_t far[] = {1};
+  cb.field_offsets = far;
+  EXPECT_LFD_ERR(lfd_env_create_callbacks(&cb, &host, &env), LFD_E_INVALID_ARGUMENT,
+                 "field 'x' covers [1, 2)");
+  cb.field_offsets = offsets;
+  cb.field_names = nullptr;
+  EXPECT_LFD_ERR(lfd_env_create_callbacks(&cb, &host, &env), LFD_E_INVALID_ARGUMENT,
+                 "field_names");
+}
+
+TEST(Callbacks, Version1TablesAreStillAccepted) {
+  // A host built against lfd 1.0 passes the smaller table: the later fields
+  // are not read (here they hold garbage that must be ignored).
+  HostEnv host;
+  lfd_env_callbacks cb = host_callbacks();
+  cb.struct_size = LFD_ENV_CALLBACKS_V1_SIZE;
+  cb.num_fields = 77;
+  cb.expert_act = reinterpret_cast<int32_t (*)(const float*, float*, void*)>(0x1);
+  lfd_env* env = nullptr;
+  ASSERT_LFD_OK(lfd_env_create_callbacks(&cb, &host, &env));
+  struct lfd_env_info info = LFD_ENV_INFO_INIT;
+  ASSERT_LFD_OK(lfd_env_info(env, &info));
+  EXPECT_EQ(info.num_fields, 0u);
+  EXPECT_EQ(info.has_expert, 0u);
+  lfd_env_destroy(env);
+}
+
 // ---- Order, config, names ----------------------------------------------------
 
 TEST(State, CallsInTheWrongOrderAreRefused) {

@@ -27,6 +27,33 @@ class BuiltinEnvTest(unittest.TestCase):
             self.assertEqual(len(next_obs), env.obs_dim)
             self.assertIsInstance(reward, float)
 
+    def test_describe_lists_options(self):
+        text = lfd.describe("builtin:mountain_car")
+        self.assertIn("actions=discrete (discrete|continuous)", text)
+        with self.assertRaises(lfd.LFDError) as cm:
+            lfd.describe("builtin:nope")
+        self.assertEqual(cm.exception.status, lfd.E_NOT_FOUND)
+
+    def test_config_keys(self):
+        with lfd.Config({"b": 1, "a": 2}) as cfg:
+            self.assertEqual(cfg.keys(), ["a", "b"])
+
+    def test_vec_env_matches_across_thread_counts(self):
+        def run(threads):
+            with lfd.VecEnv("builtin:pendulum", 3, threads) as venv:
+                self.assertEqual(venv.num_envs, 3)
+                rows = [list(map(float, r)) for r in venv.reset(5)]
+                for t in range(5):
+                    obs, rew, flags, fin = venv.step([[0.1 * t]] * 3)
+                    rows += [list(map(float, r)) for r in obs]
+                return rows
+        self.assertEqual(run(1), run(2))
+        with lfd.VecEnv("builtin:pendulum", 2) as venv:
+            venv.reset(1)
+            with self.assertRaises(lfd.LFDError) as cm:
+                venv.step([[0.0]])
+            self.assertEqual(cm.exception.status, lfd.E_DIMENSION)
+
     def test_wrong_action_size_raises_dimension(self):
         with lfd.Env("builtin:point_reach") as env:
             env.reset(0)

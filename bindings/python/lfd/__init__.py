@@ -17,14 +17,14 @@ from ._native import (
 from ._arrays import HAVE_NUMPY
 from .config import Config
 from .dataset import Dataset
-from .env import Env, envs
+from .env import Env, VecEnv, describe, envs
 from .evaluation import evaluate, record
 from .info import (DatasetInfo, EnvInfo, EpisodeInfo, EvalResult, LevelInfo, PolicyInfo,
                    Progress, TrainReport)
 from .learner import Learner, learners
 from .policy import Policy
 
-__version__ = "1.0.0"
+__version__ = "1.1.0"
 
 
 def version():

@@ -106,6 +106,7 @@ STEP_FN = ctypes.CFUNCTYPE(i32, c_float_p, c_float_p, c_float_p, c_uint32_p, cty
 GET_STATE_FN = ctypes.CFUNCTYPE(i32, c_double_p, ctypes.c_void_p)
 SET_STATE_FN = ctypes.CFUNCTYPE(i32, c_double_p, c_float_p, ctypes.c_void_p)
 DESTROY_FN = ctypes.CFUNCTYPE(None, ctypes.c_void_p)
+EXPERT_FN = ctypes.CFUNCTYPE(i32, c_float_p, c_float_p, ctypes.c_void_p)
 
 
 class EnvCallbacksStruct(_Sized):
@@ -114,7 +115,11 @@ class EnvCallbacksStruct(_Sized):
                 ("state_dim", u32), ("action_low", c_float_p), ("action_high", c_float_p),
                 ("name", ctypes.c_char_p), ("reset", RESET_FN), ("step", STEP_FN),
                 ("get_state", GET_STATE_FN), ("set_state", SET_STATE_FN),
-                ("destroy", DESTROY_FN)]
+                ("destroy", DESTROY_FN),
+                # version 2 (lfd 1.1)
+                ("num_fields", u32), ("field_names", ctypes.POINTER(ctypes.c_char_p)),
+                ("field_offsets", c_uint32_p), ("field_sizes", c_uint32_p),
+                ("expert_act", EXPERT_FN)]
 
 
 class ProgressStruct(ctypes.Structure):
@@ -226,6 +231,15 @@ PROTOTYPES = {
     "lfd_evaluate": (_S, [c_handle, c_handle, u32, u64, ctypes.POINTER(EvalResultStruct)]),
     "lfd_evaluate_with_progress": (_S, [c_handle, c_handle, u32, u64,
                                         ctypes.POINTER(EvalResultStruct), PROGRESS_FN, _vp]),
+    "lfd_config_key": (_S, [c_handle, u32, ctypes.c_char_p, _sz, c_size_t_p]),
+    "lfd_env_describe": (_S, [_cp, ctypes.c_char_p, _sz, c_size_t_p]),
+    "lfd_vec_env_create": (_S, [_cp, c_handle, u32, u32, c_handle_p]),
+    "lfd_vec_env_reset": (_S, [c_handle, u64, c_float_p]),
+    "lfd_vec_env_step": (_S, [c_handle, c_float_p, c_float_p, c_float_p, c_uint32_p,
+                              c_float_p]),
+    "lfd_vec_env_info": (_S, [c_handle, ctypes.POINTER(EnvInfoStruct), c_uint32_p]),
+    "lfd_vec_env_destroy": (_S, [c_handle]),
+    "lfd_set_error": (_S, [_S, _cp]),
 }
 
 

@@ -41,6 +41,10 @@ class Config(Handle):
         value = N.get_string(N.lib.lfd_config_get, self._h, key)
         return default if value is None else value
 
+    def keys(self):
+        """The keys set, in ascending byte order."""
+        return N.list_keys(N.lib.lfd_config_key, self._h)
+
     def parse(self, text):
         """Sets every pair of "key=value;key2=value2" (all or nothing)."""
         N.check(N.lib.lfd_config_parse(self._h, N.encode(text, "text")))

@@ -31,9 +31,23 @@ def check_with_callbacks(status, *envs):
 
 
 def envs():
-    """Specs of the built-in tasks, e.g. ["builtin:point_reach", ...]."""
+    """Specs of every task lfd can create: the built-in ones, then those of
+    each adapter library found, e.g. ["builtin:point_reach", ...,
+    "mujoco:hopper", ...]."""
     text = N.get_string(N.lib.lfd_env_list, None, None) or ""
     return [name for name in text.split(",") if name]
+
+
+def describe(spec):
+    """The options of a task as one line: "key=default (a|b): meaning; ..."."""
+    key = N.encode(spec, "spec")
+    size = ctypes.c_size_t(0)
+    status = N.lib.lfd_env_describe(key, None, 0, ctypes.byref(size))
+    if status not in (N.OK, N.E_INVALID_ARGUMENT):
+        N.check(status)
+    buf = ctypes.create_string_buffer(size.value + 1)
+    N.check(N.lib.lfd_env_describe(key, buf, size.value + 1, ctypes.byref(size)))
+    return buf.value.decode("utf-8", "replace")
 
 
 class Env(Handle):
@@ -214,3 +228,51 @@ class Env(Handle):
         if self.closed:
             return "<lfd.Env closed>"
         return "<lfd.Env %s obs %d act %d>" % (self.name, self.obs_dim, self.act_dim)
+
+
+class VecEnv(Handle):
+    """VecEnv(spec, num_envs, num_threads=0, config=None): num_envs copies of
+    a task stepped together by a pool of threads (0 = one per core), with
+    auto-reset. Results do not depend on num_threads."""
+
+    _destroy_name = "lfd_vec_env_destroy"
+    _kind = "vector env"
+
+    def __init__(self, spec, num_envs, num_threads=0, config=None):
+        ptr = new_handle()
+        with _ConfigArg(config) as cfg:
+            N.check(N.lib.lfd_vec_env_create(N.encode(spec, "spec"), cfg, num_envs, num_threads,
+                                             ctypes.byref(ptr)))
+        super().__init__(ptr)
+        out = N.EnvInfoStruct()
+        n = ctypes.c_uint32()
+        N.check(N.lib.lfd_vec_env_info(self._h, ctypes.byref(out), ctypes.byref(n)))
+        info = _from_struct(EnvInfo, out)
+        self.num_envs = n.value
+        self.obs_dim = info.obs_dim
+        self.act_dim = info.act_dim
+        self.name = info.name
+
+    def reset(self, seed=0):
+        """Starts every env; returns num_envs observations (rows)."""
+        obs = FloatOut(self.num_envs * self.obs_dim)
+        N.check(N.lib.lfd_vec_env_reset(self._h, seed, obs.ptr))
+        return obs.value((self.num_envs, self.obs_dim))
+
+    def step(self, actions):
+        """actions: num_envs rows of act_dim. Returns (obs, rewards,
+        end_flags, final_obs); rows of envs that ended hold the new episode's
+        first observation in obs and the ended episode's last in final_obs."""
+        n = self.num_envs
+        a = FloatIn(actions, n * self.act_dim, "actions")
+        obs, fin = FloatOut(n * self.obs_dim), FloatOut(n * self.obs_dim)
+        rew = FloatOut(n)
+        flags = (ctypes.c_uint32 * n)()
+        N.check(N.lib.lfd_vec_env_step(self._h, a.ptr, obs.ptr, rew.ptr, flags, fin.ptr))
+        shape = (n, self.obs_dim)
+        return obs.value(shape), rew.value(), list(flags), fin.value(shape)
+
+    def __repr__(self):
+        if self.closed:
+            return "<lfd.VecEnv closed>"
+        return "<lfd.VecEnv %s x%d>" % (self.name, self.num_envs)
