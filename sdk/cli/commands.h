@@ -68,7 +68,8 @@ struct InfoOptions {
 };
 int run_info(const InfoOptions& options);
 
-int run_envs();
+// verbose: also each task's options (lfd_env_describe).
+int run_envs(bool verbose);
 int run_version();
 
 // Refuses to replace an existing file unless force is set.

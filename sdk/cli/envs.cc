@@ -1,5 +1,6 @@
 // `lfd envs` and `lfd version`.
 #include <cstdio>
+#include <cstring>
 
 #include "commands.h"
 #include "handles.h"
@@ -9,31 +10,56 @@ namespace lfd::cli {
 
 namespace {
 
-// The built-in task specs from lfd_env_list, plus the non-default variants
-// worth showing on their own line.
-std::vector<std::string> builtin_specs() {
-  const std::string text =
-      read_string([](char* buf, size_t cap, size_t* len) { return lfd_env_list(buf, cap, len); },
-                  "the task list")
-          .value_or("");
-  std::vector<std::string> specs;
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
   size_t i = 0;
   while (i < text.size()) {
-    size_t j = text.find(',', i);
+    size_t j = text.find(sep, i);
     if (j == std::string::npos) j = text.size();
-    specs.push_back(text.substr(i, j - i));
-    if (specs.back() == "builtin:mountain_car") specs.push_back("builtin:mountain_car?actions=continuous");
+    if (j > i) parts.push_back(text.substr(i, j - i));
     i = j + 1;
   }
-  return specs;
+  return parts;
+}
+
+// Every task spec from lfd_env_list: built-in tasks and those of each
+// adapter library found.
+std::vector<std::string> task_specs() {
+  return split(
+      read_string([](char* buf, size_t cap, size_t* len) { return lfd_env_list(buf, cap, len); },
+                  "the task list")
+          .value_or(""),
+      ',');
+}
+
+// The choices of the task's "reward" and "actions" options, from
+// lfd_env_describe ("reward=dense (dense|sparse_progress): ...").
+std::string variants(const std::string& spec) {
+  const std::string text =
+      read_string([&](char* buf, size_t cap, size_t* len) {
+        return lfd_env_describe(spec.c_str(), buf, cap, len);
+      }, "the task description").value_or("");
+  std::string out;
+  for (const std::string& raw : split(text, ';')) {
+    const std::string entry = raw.substr(raw.find_first_not_of(' '));
+    for (const char* key : {"reward=", "actions="}) {
+      if (entry.compare(0, std::strlen(key), key) != 0) continue;
+      const size_t open = entry.find('('), close = entry.find(')');
+      if (open == std::string::npos || close == std::string::npos) continue;
+      if (!out.empty()) out += " ";
+      out += std::string(key) + entry.substr(open + 1, close - open - 1);
+    }
+  }
+  return out.empty() ? "-" : out;
 }
 
 }  // namespace
 
-int run_envs() {
-  Table table({"spec", "obs", "action", "horizon", "expert", "fields"});
+int run_envs(bool verbose) {
+  Table table({"spec", "obs", "action", "horizon", "expert", "variants", "fields"});
+  std::string options;
   int available = 0;
-  for (const std::string& spec_text : builtin_specs()) {
+  for (const std::string& spec_text : task_specs()) {
     const char* spec = spec_text.c_str();
     lfd_env* raw = nullptr;
     const lfd_status status = lfd_env_create(spec, nullptr, &raw);
@@ -61,11 +87,19 @@ int run_envs() {
     }
     table.add_row({spec, std::to_string(info.obs_dim), action,
                    info.horizon ? std::to_string(info.horizon) : "none",
-                   info.has_expert ? "yes" : "no", fields.empty() ? "-" : fields});
+                   info.has_expert ? "yes" : "no", variants(spec_text),
+                   fields.empty() ? "-" : fields});
+    if (verbose) {
+      const std::string d = read_string([&](char* buf, size_t cap, size_t* len) {
+        return lfd_env_describe(spec, buf, cap, len);
+      }, "the task description").value_or("");
+      options += spec_text + ": " + d + "\n";
+    }
     ++available;
   }
   std::printf("%s", table.render().c_str());
-  if (available == 0) throw Failure(LFD_E_NOT_FOUND, "no built-in environment could be created");
+  if (verbose) std::printf("\noptions (key=default):\n%s", options.c_str());
+  if (available == 0) throw Failure(LFD_E_NOT_FOUND, "no environment could be created");
   return 0;
 }
 

@@ -162,7 +162,10 @@ int run(int argc, char** argv) {
   info->add_option("file", in.file, "file to describe")->required();
   info->add_flag("--json", in.json, "print the summary as JSON");
 
-  CLI::App* envs = app.add_subcommand("envs", "List the built-in environments");
+  CLI::App* envs = app.add_subcommand(
+      "envs", "List every environment (built-in and adapter tasks) with dims and variants");
+  bool envs_verbose = false;
+  envs->add_flag("-v,--verbose", envs_verbose, "Also print every option of each task");
   CLI::App* version = app.add_subcommand("version", "Print the versions of lfd and liblfd");
 
   try {
@@ -184,7 +187,7 @@ int run(int argc, char** argv) {
   if (*train) return run_train(tr);
   if (*eval) return run_eval(ev);
   if (*info) return run_info(in);
-  if (*envs) return run_envs();
+  if (*envs) return run_envs(envs_verbose);
   if (*version) return run_version();
   return 2;
 }
