@@ -42,6 +42,8 @@ packages=(
 if [[ $bench == 1 ]]; then
   # Benchmarks compare against PyTorch given a fast BLAS; tests and CI never need these.
   packages+=(python3-torch libopenblas0-pthread)
+  # bench/run_env_bench.sh compares with MuJoCo's own testspeed sample.
+  packages+=(libmujoco-samples)
 fi
 
 missing=()

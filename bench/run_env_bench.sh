@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# Simulator adapter speed on this machine, side by side in one run, and
+# docs/results/envs.md from it. Never edit that file by hand: re-run this.
+#
+#   bench/run_env_bench.sh [BUILD_DIR]      (default: build/bench)
+#   SECONDS_PER_CASE=3 (default)            timing window of each measurement
+#
+# - lfd_env_step on mujoco:hopper and mujoco:ant against a raw C loop of
+#   mj_step on the same model with the same frame skip (bench/mujoco_step_bench.cc),
+#   and MuJoCo's own mujoco-testspeed (Debian package libmujoco-samples) on
+#   the same model files;
+# - the same for bullet:cartpole / bullet:push against raw stepSimulation
+#   (bench/bullet_step_bench.cc);
+# - vector env scaling from 1 to 2 threads (bench/capi_vec_env_bench.cc).
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${1:-$ROOT/build/bench}"
+SECS="${SECONDS_PER_CASE:-3}"
+OUT="$ROOT/docs/results/envs.md"
+log() { echo "run_env_bench: $*" >&2; }
+
+log "building in $BUILD (Release)"
+cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$BUILD" -j"$(nproc)" --target lfd lfd_mujoco lfd_bullet bench_mujoco_step_bench \
+  bench_bullet_step_bench bench_capi_vec_env_bench >/dev/null
+B="$BUILD/bench"
+LOAD_BEFORE="$(cut -d' ' -f1-3 /proc/loadavg)"
+
+TMP="$(mktemp -d)"
+trap 'rm -rf "$TMP"' EXIT
+
+log "mujoco: lfd_env_step vs raw mj_step"
+"$B/mujoco_step_bench" --seconds "$SECS" >"$TMP/mujoco.md"
+
+TESTSPEED="$(command -v mujoco-testspeed || true)"
+if [[ -n $TESTSPEED ]]; then
+  log "mujoco: mujoco-testspeed"
+  {
+    echo "| model file | mj_step/s (mujoco-testspeed, 1 thread, 20000 steps, no control noise) |"
+    echo "|---|---|"
+    for model in hopper ant; do
+      file="$ROOT/adapters/mujoco/models/$model.xml"
+      [[ -f $file ]] || continue
+      # testspeed prints "Simulation time ... Steps per second: N"; keep N.
+      rate="$(cd "$(dirname "$file")" && "$TESTSPEED" "$(basename "$file")" 20000 1 0 2>&1 |
+        sed -n 's/.*[Ss]teps per second *: *\([0-9.e+]*\).*/\1/p' | head -1)"
+      echo "| \`adapters/mujoco/models/$model.xml\` | ${rate:-n/a} |"
+    done
+  } >"$TMP/testspeed.md"
+else
+  echo "mujoco-testspeed not installed (apt-get install libmujoco-samples): skipped." >"$TMP/testspeed.md"
+fi
+
+log "bullet: lfd_env_step vs raw stepSimulation"
+"$B/bullet_step_bench" --seconds "$SECS" >"$TMP/bullet.md"
+
+log "vector env scaling"
+"$B/capi_vec_env_bench" --envs 8 --seconds "$SECS" mujoco:hopper mujoco:ant bullet:cartpole \
+  builtin:pendulum >"$TMP/vec.md"
+LOAD_AFTER="$(cut -d' ' -f1-3 /proc/loadavg)"
+
+{
+  echo "# Simulator adapters: step rate"
+  echo
+  echo "Written by \`bench/run_env_bench.sh\` ($(date -u +%Y-%m-%d), commit $(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)),"
+  echo "on $(nproc) cores ($(sed -n 's/^model name[^:]*: //p' /proc/cpuinfo | head -1)); load average before $LOAD_BEFORE, after $LOAD_AFTER."
+  echo "Every rate is measured in this one run, on the same model with the same frame skip, each case for ${SECS} s."
+  echo
+  echo "## MuJoCo: \`lfd_env_step\` against a raw \`mj_step\` loop"
+  echo
+  echo "Target: lfd ≥ 0.95× the raw loop's env steps per second."
+  echo
+  cat "$TMP/mujoco.md"
+  echo
+  echo "MuJoCo's own \`mujoco-testspeed\` on the same model files (raw \`mj_step\` calls, so divide by the"
+  echo "task's frame skip to compare with env steps):"
+  echo
+  cat "$TMP/testspeed.md"
+  echo
+  echo "## Bullet: \`lfd_env_step\` against a raw \`stepSimulation\` loop"
+  echo
+  echo "Target: lfd ≥ 0.95× the raw loop."
+  echo
+  cat "$TMP/bullet.md"
+  echo
+  echo "## Vector env: 1 against 2 threads"
+  echo
+  echo "\`lfd_vec_env_step\` on 8 envs with random actions and auto-reset. Target: ≥ 1.8× on this 2-core machine."
+  echo "The built-in pendulum steps in well under a microsecond, so thread hand-off dominates it; it is"
+  echo "shown to make that cost visible, not as a target case."
+  echo
+  cat "$TMP/vec.md"
+} >"$OUT"
+log "wrote $OUT"
