@@ -1,6 +1,7 @@
 #include "env/vec_env.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include "core/error.h"
 
@@ -34,6 +35,15 @@ ParallelFor::~ParallelFor() {
 }
 
 namespace {
+// How long an idle worker spins before it sleeps.
+constexpr std::chrono::microseconds kSpin{300};
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
 // Slice t of [0, n) split into k nearly equal contiguous parts.
 void slice(uint32_t n, uint32_t k, uint32_t t, uint32_t* b, uint32_t* e) {
   *b = static_cast<uint32_t>(uint64_t{n} * t / k);
@@ -58,17 +68,27 @@ void ParallelFor::run(uint32_t n, const std::function<void(uint32_t, uint32_t)>&
   slice(n, num_threads_, 0, &b, &e);
   fn(b, e);
   // The workers' slices take about as long as ours: spin briefly, then yield.
-  for (int spins = 0; pending_.load(std::memory_order_acquire) != 0; ++spins)
-    if (spins > 2000) std::this_thread::yield();
+  const auto spin_end = std::chrono::steady_clock::now() + kSpin;
+  for (uint32_t spins = 1; pending_.load(std::memory_order_acquire) != 0; ++spins) {
+    cpu_relax();
+    if ((spins & 255) == 0 && std::chrono::steady_clock::now() > spin_end) {
+      // A loaded machine may have descheduled a worker: sleep instead.
+      std::unique_lock<std::mutex> lock(mutex_);
+      done_.wait(lock, [&] { return pending_.load(std::memory_order_acquire) == 0; });
+      break;
+    }
+  }
 }
 
 void ParallelFor::worker(uint32_t id) {
   uint64_t seen = 0;
   for (;;) {
-    // Spin a little for the next job (steps come back to back), then sleep.
-    uint64_t g = generation_.load(std::memory_order_acquire);
-    for (int spins = 0; g == seen && spins < 20000; ++spins) {
-      g = generation_.load(std::memory_order_acquire);
+    // Steps come back to back: spin up to kSpin for the next job (a futex
+    // wake-up costs several microseconds), then sleep.
+    const auto spin_end = std::chrono::steady_clock::now() + kSpin;
+    for (uint32_t spins = 1; generation_.load(std::memory_order_acquire) == seen; ++spins) {
+      cpu_relax();
+      if ((spins & 255) == 0 && std::chrono::steady_clock::now() > spin_end) break;
     }
     const std::function<void(uint32_t, uint32_t)>* job;
     uint32_t n;
@@ -83,7 +103,10 @@ void ParallelFor::worker(uint32_t id) {
     uint32_t b, e;
     slice(n, num_threads_, id, &b, &e);
     (*job)(b, e);
-    pending_.fetch_sub(1, std::memory_order_acq_rel);
+    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+      std::lock_guard<std::mutex> lock(mutex_);  // pairs with the caller's wait
+      done_.notify_one();
+    }
   }
 }
 

@@ -42,7 +42,8 @@ class ParallelFor {
   uint32_t num_threads_;
   std::vector<std::thread> threads_;
   std::mutex mutex_;
-  std::condition_variable wake_;
+  std::condition_variable wake_;  // workers wait for a job
+  std::condition_variable done_;  // the caller waits for the last slice
   std::atomic<uint64_t> generation_{0};
   std::atomic<uint32_t> pending_{0};
   const std::function<void(uint32_t, uint32_t)>* job_ = nullptr;
