@@ -1,0 +1,47 @@
+<!-- hopper: a one-legged planar robot (torso, thigh, leg, foot) that hops forward.
+     Written for lfd in local coordinates after the Gymnasium Hopper-v4 model:
+     same capsules (density 1000), joint positions, ranges, armature and damping,
+     contact parameters, gears, RK4 at 2 ms. Body frames sit at their joint
+     (the physics does not depend on where a body frame is when inertia comes
+     from the geoms). No visual assets: lfd does not render.
+     qpos: rootx, rootz (torso height; ref 1.25), rooty (torso pitch), thigh,
+     leg, foot. Actuators: thigh, leg, foot torques, gear 200. -->
+<mujoco model="lfd_hopper">
+  <compiler angle="degree" inertiafromgeom="true"/>
+  <option timestep="0.002" integrator="RK4"/>
+  <default>
+    <joint limited="true" armature="1" damping="1"/>
+    <geom type="capsule" contype="1" conaffinity="1" condim="1" margin="0.001"
+          solref="0.02 1" solimp="0.8 0.8 0.01"/>
+    <motor ctrllimited="true" ctrlrange="-1 1" gear="200"/>
+    <default class="root">
+      <joint limited="false" armature="0" damping="0" stiffness="0"/>
+    </default>
+  </default>
+  <worldbody>
+    <geom name="floor" type="plane" size="20 20 0.125" condim="3"/>
+    <body name="torso" pos="0 0 1.25">
+      <joint name="rootx" class="root" type="slide" axis="1 0 0"/>
+      <joint name="rootz" class="root" type="slide" axis="0 0 1" ref="1.25"/>
+      <joint name="rooty" class="root" type="hinge" axis="0 1 0"/>
+      <geom name="torso_geom" fromto="0 0 0.2 0 0 -0.2" size="0.05" friction="0.9"/>
+      <body name="thigh" pos="0 0 -0.2">
+        <joint name="thigh_joint" type="hinge" axis="0 -1 0" range="-150 0"/>
+        <geom name="thigh_geom" fromto="0 0 0 0 0 -0.45" size="0.05" friction="0.9"/>
+        <body name="leg" pos="0 0 -0.45">
+          <joint name="leg_joint" type="hinge" axis="0 -1 0" range="-150 0"/>
+          <geom name="leg_geom" fromto="0 0 0 0 0 -0.5" size="0.04" friction="0.9"/>
+          <body name="foot" pos="0 0 -0.5">
+            <joint name="foot_joint" type="hinge" axis="0 -1 0" range="-45 45"/>
+            <geom name="foot_geom" fromto="-0.13 0 0 0.26 0 0" size="0.06" friction="2.0"/>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor name="thigh" joint="thigh_joint"/>
+    <motor name="leg" joint="leg_joint"/>
+    <motor name="foot" joint="foot_joint"/>
+  </actuator>
+</mujoco>
