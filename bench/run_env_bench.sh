@@ -30,7 +30,7 @@ TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 
 log "mujoco: lfd_env_step vs raw mj_step"
-"$B/mujoco_step_bench" --seconds "$SECS" >"$TMP/mujoco.md"
+"$B/mujoco_step_bench" "$SECS" hopper ant >"$TMP/mujoco.md"
 
 TESTSPEED="$(command -v mujoco-testspeed || true)"
 if [[ -n $TESTSPEED ]]; then

@@ -50,6 +50,10 @@ class MjEnv : public lfd_adapter::AdapterEnv {
   void get_state(double* state) final;
   void set_state(const double* state, float* obs) final;
 
+  // For tools and benchmarks (a raw loop on the same model, same skip).
+  const mjModel* model() const { return m_; }
+  int frame_skip() const { return frame_skip_; }
+
  protected:
   // Takes the model (and data: NULL = make one). owns: free both at the end.
   MjEnv(mjModel* m, mjData* d, bool owns, int frame_skip);
@@ -79,6 +83,9 @@ class MjEnv : public lfd_adapter::AdapterEnv {
   // Guarded mj_forward (for set_state and tasks that need derived
   // quantities mid-hook).
   void forward();
+  // True when every qpos, qvel and act value is finite and within kBlowUp
+  // (what step() checks after the physics).
+  bool state_ok() const;
   // Seconds of simulated time per env step.
   double dt() const { return m_->opt.timestep * frame_skip_; }
   // Steps taken in the current episode (reset sets 0; step adds 1 before
@@ -93,6 +100,7 @@ class MjEnv : public lfd_adapter::AdapterEnv {
 
  private:
   bool owns_;
+  bool made_data_ = false;  // d was NULL: the data is ours whatever owns_ says
   std::vector<int> warning_before_;
 };
 

@@ -19,7 +19,7 @@
  * THE MAPPING TEXT (lfd_mujoco_env_create_from_file, _attach, recorder)
  * says which parts of the model form the observation and the action, and
  * how reward, termination and success are computed. Its grammar is
- * documented in docs/envs.md ("MuJoCo mapping").
+ * documented in docs/envs/mujoco.md ("The mapping text").
  */
 #ifndef LFD_LFD_MUJOCO_H_
 #define LFD_LFD_MUJOCO_H_
@@ -75,6 +75,7 @@ typedef struct lfd_mujoco_recorder lfd_mujoco_recorder;
  *  (whose obs/act dims must match the mapping). `cfg` may be NULL. The
  *  model, data and dataset must outlive the recorder. Errors:
  *  LFD_E_INVALID_ARGUMENT, LFD_E_INVALID_HANDLE (ds), LFD_E_FORMAT (mapping),
+ *  LFD_E_DIMENSION (the dataset's sizes differ from the mapping's),
  *  LFD_E_CONFIG. */
 LFD_MUJOCO_API lfd_status lfd_mujoco_recorder_create(const struct mjModel_* model,
                                                      struct mjData_* data, const char* mapping,

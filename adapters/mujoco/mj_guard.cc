@@ -1,0 +1,180 @@
+#include "mj_guard.h"
+
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+
+#include "adapter_error.h"
+
+namespace lfd_mujoco {
+
+namespace guard_detail {
+namespace {
+
+constexpr size_t kMessageMax = 1024;
+
+thread_local Frame* tl_top = nullptr;
+thread_local char tl_error[kMessageMax];
+thread_local char tl_warning[kMessageMax];
+thread_local int tl_warning_count = 0;
+
+// Installation state of the process-wide hooks (see mj_guard.h).
+std::mutex g_mutex;
+int g_active = 0;  // guarded calls in progress, all threads
+void (*g_saved_error)(const char*) = nullptr;
+void (*g_saved_warning)(const char*) = nullptr;
+
+void copy_message(char* dst, const char* msg) {
+  if (msg == nullptr) msg = "(no message)";
+  std::strncpy(dst, msg, kMessageMax - 1);
+  dst[kMessageMax - 1] = '\0';
+}
+
+void on_error(const char* msg) {
+  Frame* f = tl_top;
+  if (f != nullptr) {
+    copy_message(tl_error, msg);
+    std::longjmp(f->env, 1);
+  }
+  // Not our thread's call: behave as if the adapter were not there.
+  void (*saved)(const char*) = g_saved_error;
+  if (saved != nullptr && saved != on_error) {
+    saved(msg);
+    return;
+  }
+  mju_writeLog("ERROR", msg);
+  std::exit(1);
+}
+
+void on_warning(const char* msg) {
+  if (tl_top != nullptr) {
+    if (tl_warning_count++ == 0) copy_message(tl_warning, msg);
+    return;
+  }
+  void (*saved)(const char*) = g_saved_warning;
+  if (saved != nullptr && saved != on_warning) {
+    saved(msg);
+    return;
+  }
+  mju_writeLog("WARNING", msg);
+}
+
+}  // namespace
+
+void enter(Frame* f) noexcept {
+  {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    if (g_active++ == 0) {
+      g_saved_error = mju_user_error;
+      g_saved_warning = mju_user_warning;
+    } else {
+      // Someone replaced the hooks while guarded calls ran (the host, or
+      // MuJoCo's compiler on another thread restoring its save): keep the
+      // new ones as the host's, unless they are ours.
+      if (mju_user_error != on_error) g_saved_error = mju_user_error;
+      if (mju_user_warning != on_warning) g_saved_warning = mju_user_warning;
+    }
+    mju_user_error = on_error;
+    mju_user_warning = on_warning;
+  }
+  f->prev = tl_top;
+  tl_top = f;
+}
+
+void leave(Frame* f) noexcept {
+  tl_top = f->prev;
+  std::lock_guard<std::mutex> lock(g_mutex);
+  if (--g_active == 0) {
+    mju_user_error = g_saved_error;
+    mju_user_warning = g_saved_warning;
+    g_saved_error = nullptr;
+    g_saved_warning = nullptr;
+  }
+}
+
+void fail(const char* what, lfd_status code) {
+  lfd_adapter::raise(code, "%s: MuJoCo error: %s", what, tl_error);
+}
+
+}  // namespace guard_detail
+
+const char* last_warning() noexcept {
+  return guard_detail::tl_warning_count > 0 ? guard_detail::tl_warning : "";
+}
+int warning_count() noexcept { return guard_detail::tl_warning_count; }
+void clear_warning() noexcept {
+  guard_detail::tl_warning_count = 0;
+  guard_detail::tl_warning[0] = '\0';
+}
+
+mjModel* load_xml(const char* file, const mjVFS* vfs) {
+  // The compiler reports through `error`; its own handlers catch what it
+  // raises while compiling. The guard catches anything else.
+  static thread_local char error[1024];
+  error[0] = '\0';
+  mjModel* m = nullptr;
+  mjModel** mp = &m;
+  guarded("mj_loadXML", LFD_E_FORMAT,
+          [=] { *mp = mj_loadXML(file, vfs, error, static_cast<int>(sizeof(error))); });
+  if (m == nullptr)
+    lfd_adapter::raise(LFD_E_FORMAT, "MuJoCo refused the model '%s': %s", file,
+                       error[0] != '\0' ? error : "(no message)");
+  return m;
+}
+
+mjData* make_data(const mjModel* m) {
+  mjData* d = nullptr;
+  mjData** dp = &d;
+  guarded("mj_makeData", [=] { *dp = mj_makeData(m); });
+  if (d == nullptr) lfd_adapter::raise(LFD_E_OUT_OF_MEMORY, "mj_makeData: MuJoCo returned NULL");
+  return d;
+}
+
+namespace {
+
+// Runs a call on d, restoring d->pstack if MuJoCo's error skipped its
+// stack bookkeeping.
+template <typename Fn>
+void on_data(const char* what, mjData* d, Fn&& fn) {
+  const int pstack = d->pstack;
+  try {
+    guarded(what, static_cast<Fn&&>(fn));
+  } catch (...) {
+    d->pstack = pstack;
+    throw;
+  }
+}
+
+}  // namespace
+
+void reset_data(const mjModel* m, mjData* d) {
+  on_data("mj_resetData", d, [=] { mj_resetData(m, d); });
+}
+
+void forward(const mjModel* m, mjData* d) {
+  on_data("mj_forward", d, [=] { mj_forward(m, d); });
+}
+
+void step(const mjModel* m, mjData* d, int n) {
+  on_data("mj_step", d, [=] {
+    for (int i = 0; i < n; ++i) mj_step(m, d);
+  });
+}
+
+void delete_model(mjModel* m) noexcept {
+  if (m == nullptr) return;
+  try {
+    guarded("mj_deleteModel", [=] { mj_deleteModel(m); });
+  } catch (...) {
+  }
+}
+
+void delete_data(mjData* d) noexcept {
+  if (d == nullptr) return;
+  try {
+    guarded("mj_deleteData", [=] { mj_deleteData(d); });
+  } catch (...) {
+  }
+}
+
+}  // namespace lfd_mujoco
