@@ -74,6 +74,10 @@ endif()
 # ---- The sample hosts (samples/*.c, built by samples/CMakeLists.txt): record
 # demonstrations and train in one process, then load the policy in another that only
 # dlopens the library; and refusals of libraries a host must not use.
+if(TARGET sample_mujoco_host)
+  add_test(NAME samples.mujoco_host COMMAND sample_mujoco_host)
+  set_tests_properties(samples.mujoco_host PROPERTIES LABELS "samples;mujoco" TIMEOUT 120)
+endif()
 if(TARGET sample_record_and_clone AND TARGET sample_dlopen_host)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/samples_out)
   set(lib ${CMAKE_BINARY_DIR}/lib/liblfd.so.${PROJECT_VERSION_MAJOR})
