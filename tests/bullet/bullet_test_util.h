@@ -1,0 +1,72 @@
+// Helpers shared by the Bullet adapter tests: build a task with options,
+// roll out episodes with a policy.
+#ifndef LFD_TESTS_BULLET_BULLET_TEST_UTIL_H_
+#define LFD_TESTS_BULLET_BULLET_TEST_UTIL_H_
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "adapter_error.h"
+#include "adapter_rng.h"
+#include "tasks.h"
+
+namespace lfd_bullet_test {
+
+inline std::unique_ptr<lfd_bullet::BtTask> make(
+    const std::string& name, const std::map<std::string, std::string>& options = {}) {
+  lfd_adapter::Options opts;
+  for (const auto& kv : options) opts.set(kv.first, kv.second);
+  return lfd_bullet::make_task(name, opts);
+}
+
+struct Episode {
+  std::vector<std::vector<float>> obs;  // obs[0] after reset, then one per step
+  std::vector<std::vector<float>> act;
+  std::vector<float> rewards;
+  uint32_t end_flags = 0;
+  double ret = 0;
+};
+
+using Policy = std::function<void(const float* obs, float* act)>;
+
+inline Episode rollout(lfd_bullet::BtTask& task, uint64_t seed, const Policy& policy,
+                       uint32_t max_steps = 100000) {
+  const auto& s = task.shape();
+  Episode e;
+  std::vector<float> obs(s.obs_dim), act(s.act_dim);
+  task.reset(seed, obs.data());
+  e.obs.push_back(obs);
+  for (uint32_t k = 0; k < max_steps; ++k) {
+    policy(obs.data(), act.data());
+    float r = 0;
+    uint32_t flags = 0;
+    task.step(act.data(), obs.data(), &r, &flags);
+    e.act.push_back(act);
+    e.obs.push_back(obs);
+    e.rewards.push_back(r);
+    e.ret += r;
+    if (flags != 0) {
+      e.end_flags = flags;
+      break;
+    }
+  }
+  return e;
+}
+
+inline Policy expert(lfd_bullet::BtTask& task) {
+  return [&task](const float* obs, float* act) { task.expert_act(obs, act); };
+}
+
+inline Policy random_policy(uint64_t seed, uint32_t act_dim) {
+  auto rng = std::make_shared<lfd_adapter::Rng>(seed);
+  return [rng, act_dim](const float*, float* act) {
+    for (uint32_t i = 0; i < act_dim; ++i) act[i] = static_cast<float>(rng->uniform(-1, 1));
+  };
+}
+
+}  // namespace lfd_bullet_test
+
+#endif  // LFD_TESTS_BULLET_BULLET_TEST_UTIL_H_
