@@ -30,7 +30,8 @@ TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 
 log "mujoco: lfd_env_step vs raw mj_step"
-"$B/mujoco_step_bench" "$SECS" hopper ant >"$TMP/mujoco.md"
+# (its own mujoco-testspeed hints are replaced by the measured section below)
+"$B/mujoco_step_bench" "$SECS" hopper ant | sed '/^mujoco-testspeed (Debian/,$d' >"$TMP/mujoco.md"
 
 TESTSPEED="$(command -v mujoco-testspeed || true)"
 if [[ -n $TESTSPEED ]]; then
@@ -52,7 +53,7 @@ else
 fi
 
 log "bullet: lfd_env_step vs raw stepSimulation"
-"$B/bullet_step_bench" --seconds "$SECS" >"$TMP/bullet.md"
+"$B/bullet_step_bench" --rounds 21 >"$TMP/bullet.md"
 
 log "vector env scaling"
 "$B/capi_vec_env_bench" --envs 8 --seconds "$SECS" mujoco:hopper mujoco:ant bullet:cartpole \

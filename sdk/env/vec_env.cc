@@ -21,7 +21,7 @@ uint64_t episode_seed(uint64_t seed, uint32_t index, uint64_t episode) {
 // ---- ParallelFor
 
 ParallelFor::ParallelFor(uint32_t num_threads) : num_threads_(std::max(1u, num_threads)) {
-  for (uint32_t t = 1; t < num_threads_; ++t) threads_.emplace_back([this, t] { worker(t); });
+  for (uint32_t t = 1; t < num_threads_; ++t) threads_.emplace_back([this] { worker(); });
 }
 
 ParallelFor::~ParallelFor() {
@@ -44,15 +44,10 @@ inline void cpu_relax() {
 #endif
 }
 
-// Slice t of [0, n) split into k nearly equal contiguous parts.
-void slice(uint32_t n, uint32_t k, uint32_t t, uint32_t* b, uint32_t* e) {
-  *b = static_cast<uint32_t>(uint64_t{n} * t / k);
-  *e = static_cast<uint32_t>(uint64_t{n} * (t + 1) / k);
-}
 }  // namespace
 
 void ParallelFor::run(uint32_t n, const std::function<void(uint32_t, uint32_t)>& fn) {
-  if (num_threads_ == 1 || n <= 1) {
+  if (num_threads_ == 1 || n <= 1) {  // no hand-off
     fn(0, n);
     return;
   }
@@ -60,14 +55,13 @@ void ParallelFor::run(uint32_t n, const std::function<void(uint32_t, uint32_t)>&
     std::lock_guard<std::mutex> lock(mutex_);
     job_ = &fn;
     n_ = n;
+    next_.store(0, std::memory_order_relaxed);
     pending_.store(num_threads_ - 1, std::memory_order_relaxed);
     generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
-  uint32_t b, e;
-  slice(n, num_threads_, 0, &b, &e);
-  fn(b, e);
-  // The workers' slices take about as long as ours: spin briefly, then yield.
+  take_items(fn);
+  // The workers' last items take about as long as ours: spin briefly, then sleep.
   const auto spin_end = std::chrono::steady_clock::now() + kSpin;
   for (uint32_t spins = 1; pending_.load(std::memory_order_acquire) != 0; ++spins) {
     cpu_relax();
@@ -80,7 +74,17 @@ void ParallelFor::run(uint32_t n, const std::function<void(uint32_t, uint32_t)>&
   }
 }
 
-void ParallelFor::worker(uint32_t id) {
+void ParallelFor::take_items(const std::function<void(uint32_t, uint32_t)>& fn) {
+  // Items are claimed one at a time, so a thread that drew cheap ones takes
+  // more: envs whose steps cost more (contacts, resets) do not hold the others.
+  for (;;) {
+    const uint32_t i = next_.fetch_add(1, std::memory_order_relaxed);
+    if (i >= n_) return;
+    fn(i, i + 1);
+  }
+}
+
+void ParallelFor::worker() {
   uint64_t seen = 0;
   for (;;) {
     // Steps come back to back: spin up to kSpin for the next job (a futex
@@ -91,18 +95,14 @@ void ParallelFor::worker(uint32_t id) {
       if ((spins & 255) == 0 && std::chrono::steady_clock::now() > spin_end) break;
     }
     const std::function<void(uint32_t, uint32_t)>* job;
-    uint32_t n;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [&] { return stop_ || generation_.load() != seen; });
       if (stop_) return;
       seen = generation_.load();
       job = job_;
-      n = n_;
     }
-    uint32_t b, e;
-    slice(n, num_threads_, id, &b, &e);
-    (*job)(b, e);
+    take_items(*job);
     if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
       std::lock_guard<std::mutex> lock(mutex_);  // pairs with the caller's wait
       done_.notify_one();

@@ -22,8 +22,10 @@ namespace lfd {
 // The seed of env `index`'s episode `episode` (a mix of all three).
 uint64_t episode_seed(uint64_t seed, uint32_t index, uint64_t episode);
 
-// A fixed set of worker threads that run one job on contiguous slices of
-// [0, n) and wait for all of them. The calling thread does the first slice.
+// A fixed set of worker threads that run one job over the items [0, n) and
+// wait for all of them. The calling thread works too; items are claimed one
+// at a time (fn(i, i + 1)), so which thread runs which item varies: fn must
+// not depend on it.
 class ParallelFor {
  public:
   explicit ParallelFor(uint32_t num_threads);  // >= 1; num_threads - 1 workers
@@ -32,12 +34,13 @@ class ParallelFor {
   ParallelFor& operator=(const ParallelFor&) = delete;
 
   uint32_t num_threads() const { return num_threads_; }
-  // Calls fn(begin, end) for slices covering [0, n); returns when all are
-  // done. fn must not throw.
+  // Calls fn(i, i + 1) for every i in [0, n); returns when all are done.
+  // fn must not throw.
   void run(uint32_t n, const std::function<void(uint32_t, uint32_t)>& fn);
 
  private:
-  void worker(uint32_t id);
+  void worker();
+  void take_items(const std::function<void(uint32_t, uint32_t)>& fn);
 
   uint32_t num_threads_;
   std::vector<std::thread> threads_;
@@ -45,7 +48,8 @@ class ParallelFor {
   std::condition_variable wake_;  // workers wait for a job
   std::condition_variable done_;  // the caller waits for the last slice
   std::atomic<uint64_t> generation_{0};
-  std::atomic<uint32_t> pending_{0};
+  std::atomic<uint32_t> pending_{0};  // workers still in the current job
+  std::atomic<uint32_t> next_{0};     // next unclaimed item
   const std::function<void(uint32_t, uint32_t)>* job_ = nullptr;
   uint32_t n_ = 0;
   bool stop_ = false;
