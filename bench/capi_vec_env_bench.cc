@@ -2,7 +2,7 @@
 // threads on the same task and number of envs, through the C ABI. Prints a
 // markdown table (bench/run_env_bench.sh puts it in docs/results/envs.md).
 //
-//   capi_vec_env_bench [--envs N] [--seconds S] SPEC...
+//   capi_vec_env_bench [--envs N] [--seconds S] [--rounds R] SPEC...
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -63,10 +63,13 @@ double rate(const char* spec, uint32_t n, uint32_t threads, double seconds) {
 int main(int argc, char** argv) {
   uint32_t n = 8;
   double seconds = 3.0;
+  int rounds = 3;
   std::vector<std::string> specs;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--envs") == 0 && i + 1 < argc) {
       n = static_cast<uint32_t>(std::atoi(argv[++i]));
+    } else if (std::strcmp(argv[i], "--rounds") == 0 && i + 1 < argc) {
+      rounds = std::atoi(argv[++i]);
     } else if (std::strcmp(argv[i], "--seconds") == 0 && i + 1 < argc) {
       seconds = std::atof(argv[++i]);
     } else {
@@ -77,9 +80,10 @@ int main(int argc, char** argv) {
   std::printf("| task | envs | 1 thread (env steps/s) | 2 threads (env steps/s) | speed-up |\n");
   std::printf("|---|---|---|---|---|\n");
   for (const std::string& spec : specs) {
-    // Interleave to share the machine's state fairly: 1, 2, 1, 2; best of two.
+    // Interleave to share the machine's state fairly: 1, 2, 1, 2, ...; best
+    // of `rounds` each.
     double r1 = 0, r2 = 0;
-    for (int round = 0; round < 2; ++round) {
+    for (int round = 0; round < rounds; ++round) {
       const double a = rate(spec.c_str(), n, 1, seconds);
       const double b = rate(spec.c_str(), n, 2, seconds);
       r1 = a > r1 ? a : r1;

@@ -55,8 +55,32 @@ fi
 log "bullet: lfd_env_step vs raw stepSimulation"
 "$B/bullet_step_bench" --rounds 21 >"$TMP/bullet.md"
 
+# What two cores give two independent single-threaded simulations on this
+# machine: one mujoco-testspeed process alone, then two at once.
+ceiling() {
+  local file=$1 solo a b
+  rate_of() { sed -n 's/.*[Ss]teps per second *: *\([0-9.e+]*\).*/\1/p' "$1" | head -1; }
+  (cd "$(dirname "$file")" && "$TESTSPEED" "$(basename "$file")" 40000 1 0 >"$TMP/solo.txt" 2>&1)
+  (cd "$(dirname "$file")" && "$TESTSPEED" "$(basename "$file")" 40000 1 0 >"$TMP/a.txt" 2>&1) &
+  (cd "$(dirname "$file")" && "$TESTSPEED" "$(basename "$file")" 40000 1 0 >"$TMP/b.txt" 2>&1)
+  wait
+  solo=$(rate_of "$TMP/solo.txt"); a=$(rate_of "$TMP/a.txt"); b=$(rate_of "$TMP/b.txt")
+  awk -v n="$(basename "$file")" -v s="$solo" -v a="$a" -v b="$b" \
+    'BEGIN { printf "| `%s` | %.0f | %.0f + %.0f | %.2fx |\n", n, s, a, b, (a + b) / s }'
+}
+if [[ -n $TESTSPEED ]]; then
+  log "two independent simulations at once (the machine's ceiling)"
+  {
+    echo "| model | one process alone (mj_step/s) | two processes at once (mj_step/s each) | ceiling |"
+    echo "|---|---|---|---|"
+    for model in hopper ant; do ceiling "$ROOT/adapters/mujoco/models/$model.xml"; done
+  } >"$TMP/ceiling.md"
+else
+  echo "mujoco-testspeed not installed: the ceiling was not measured." >"$TMP/ceiling.md"
+fi
+
 log "vector env scaling"
-"$B/capi_vec_env_bench" --envs 8 --seconds "$SECS" mujoco:hopper mujoco:ant bullet:cartpole \
+"$B/capi_vec_env_bench" --envs 8 --seconds "$SECS" --rounds 3 mujoco:hopper mujoco:ant bullet:cartpole \
   builtin:pendulum >"$TMP/vec.md"
 LOAD_AFTER="$(cut -d' ' -f1-3 /proc/loadavg)"
 
@@ -88,8 +112,13 @@ LOAD_AFTER="$(cut -d' ' -f1-3 /proc/loadavg)"
   echo
   echo "\`lfd_vec_env_step\` on 8 envs with random actions and auto-reset. Target: ≥ 1.8× on this 2-core machine."
   echo "The built-in pendulum steps in well under a microsecond, so thread hand-off dominates it; it is"
-  echo "shown to make that cost visible, not as a target case."
+  echo "shown to make that cost visible, not as a target case. Best of 3 interleaved rounds each."
   echo
   cat "$TMP/vec.md"
+  echo
+  echo "What the two cores give two *independent* single-threaded simulations here (two"
+  echo "\`mujoco-testspeed\` processes at once against one alone): the most any thread pool can reach."
+  echo
+  cat "$TMP/ceiling.md"
 } >"$OUT"
 log "wrote $OUT"
