@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "adapter_error.h"
+#include "adapter_text.h"
 
 namespace lfd_bullet {
 
@@ -32,19 +33,15 @@ class Line {
   }
   double number(size_t i, const char* what) const {
     const std::string& s = at(i, what);
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(s.c_str(), &end);
-    if (end == s.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+    double v = 0;
+    if (!lfd_adapter::parse_finite(s, &v))
       fail("expected a finite number for " + std::string(what) + ", got '" + s + "'");
     return v;
   }
   int integer(size_t i, const char* what, long min, long max) const {
     const std::string& s = at(i, what);
-    char* end = nullptr;
-    errno = 0;
-    const long v = std::strtol(s.c_str(), &end, 10);
-    if (end == s.c_str() || *end != '\0' || errno == ERANGE || v < min || v > max)
+    long v = 0;
+    if (!lfd_adapter::parse_long(s, &v) || v < min || v > max)
       fail(lfd_adapter::format("expected an integer in %ld..%ld for %s, got '%s'", min, max, what,
                                s.c_str()));
     return static_cast<int>(v);
@@ -144,18 +141,9 @@ uint32_t obs_size(const ObsTerm& t) {
 Mapping parse_mapping(const std::string& text) {
   Mapping m;
   bool seen_timestep = false, seen_substeps = false, seen_horizon = false;
-  std::istringstream in(text);
-  std::string raw;
-  int number = 0;
-  while (std::getline(in, raw)) {
-    ++number;
-    const size_t hash = raw.find('#');
-    if (hash != std::string::npos) raw.resize(hash);
-    std::istringstream ts(raw);
-    std::vector<std::string> tokens;
-    for (std::string t; ts >> t;) tokens.push_back(t);
-    if (tokens.empty()) continue;
-    const Line l(number, tokens);
+  for (const lfd_adapter::TextLine& text_line : lfd_adapter::split_lines(text)) {
+    const std::vector<std::string>& tokens = text_line.tokens;
+    const Line l(text_line.number, tokens);
     const std::string& kw = tokens[0];
     if (kw == "timestep") {
       l.expect_size(2, 2, "timestep <seconds>");
@@ -175,7 +163,7 @@ Mapping parse_mapping(const std::string& text) {
       m.horizon = static_cast<uint32_t>(l.integer(1, "the horizon", 0, 100000000));
     } else if (kw == "obs") {
       ObsTerm t;
-      t.line = number;
+      t.line = l.number();
       if (l.at(1, "a body or 'joint'") == "joint") {
         l.expect_size(5, 6, "obs joint <multibody> <link> pos|vel [name]");
         t.multibody = l.integer(2, "the multibody index", 0, 1000000);
@@ -203,7 +191,7 @@ Mapping parse_mapping(const std::string& text) {
       m.obs.push_back(t);
     } else if (kw == "action") {
       ActionTerm a;
-      a.line = number;
+      a.line = l.number();
       const std::string& what = l.at(1, "a body, 'hinge' or 'joint'");
       if (what == "hinge") {
         l.expect_size(5, 5, "action hinge <constraint index> <scale> <max impulse>");
@@ -236,7 +224,7 @@ Mapping parse_mapping(const std::string& text) {
       m.actions.push_back(a);
     } else if (kw == "reward") {
       RewardTerm r;
-      r.line = number;
+      r.line = l.number();
       const std::string& k = l.at(1, "alive, distance or ctrl");
       if (k == "alive") {
         l.expect_size(3, 3, "reward alive <value per step>");
@@ -259,7 +247,7 @@ Mapping parse_mapping(const std::string& text) {
     } else if (kw == "terminate") {
       l.expect_size(5, 5, "terminate <body> <quantity.x|y|z> <|> <value>");
       TerminateTerm t;
-      t.line = number;
+      t.line = l.number();
       t.body = l.body(1);
       parse_quantity(l, tokens[2], &t.quantity, &t.component, false);
       if (tokens[3] == "<")
@@ -273,7 +261,7 @@ Mapping parse_mapping(const std::string& text) {
     } else if (kw == "success") {
       l.expect_size(6, 6, "success <body> <x> <y> <z> <radius>");
       SuccessTerm s;
-      s.line = number;
+      s.line = l.number();
       s.body = l.body(1);
       read_point(l, 2, s.point);
       s.radius = l.number(5, "the radius");

@@ -1,10 +1,8 @@
 #include "adapter_options.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 
 #include "adapter_error.h"
+#include "adapter_text.h"
 
 namespace lfd_adapter {
 
@@ -79,10 +77,8 @@ double Options::get_double(const std::string& key, double def, double min, doubl
   note(key, format("%g", def), format("[%g..%g]", min, max), meaning);
   const std::string* v = find(key);
   if (v == nullptr) return def;
-  errno = 0;
-  char* end = nullptr;
-  const double x = std::strtod(v->c_str(), &end);
-  if (v->empty() || *end != '\0' || errno == ERANGE || !std::isfinite(x))
+  double x = 0;
+  if (!parse_finite(*v, &x))
     raise(LFD_E_CONFIG, "%s: option '%s' is '%s'; expected a number in [%g, %g]", owner_.c_str(),
           key.c_str(), v->c_str(), min, max);
   if (x < min || x > max)
@@ -97,10 +93,8 @@ int64_t Options::get_int(const std::string& key, int64_t def, int64_t min, int64
        format("[%lld..%lld]", static_cast<long long>(min), static_cast<long long>(max)), meaning);
   const std::string* v = find(key);
   if (v == nullptr) return def;
-  errno = 0;
-  char* end = nullptr;
-  const long long x = std::strtoll(v->c_str(), &end, 10);
-  if (v->empty() || *end != '\0' || errno == ERANGE || x < min || x > max)
+  long x = 0;
+  if (!parse_long(*v, &x) || x < min || x > max)
     raise(LFD_E_CONFIG, "%s: option '%s' is '%s'; expected an integer in [%lld, %lld]",
           owner_.c_str(), key.c_str(), v->c_str(), static_cast<long long>(min),
           static_cast<long long>(max));

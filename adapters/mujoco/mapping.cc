@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "adapter_error.h"
+#include "adapter_text.h"
 
 namespace lfd_mujoco {
 
@@ -113,17 +114,15 @@ bool is_axes(const std::string& t) {
 }
 
 double parse_number(const std::string& t, int line, const char* what) {
-  char* end = nullptr;
-  const double v = std::strtod(t.c_str(), &end);
-  if (t.empty() || end != t.c_str() + t.size() || !std::isfinite(v))
+  double v = 0;
+  if (!lfd_adapter::parse_finite(t, &v))
     bad(line, format("%s '%s' is not a finite number", what, t.c_str()));
   return v;
 }
 
 long parse_int(const std::string& t, int line, const char* what, long lo, long hi) {
-  char* end = nullptr;
-  const long v = std::strtol(t.c_str(), &end, 10);
-  if (t.empty() || end != t.c_str() + t.size() || v < lo || v > hi)
+  long v = 0;
+  if (!lfd_adapter::parse_long(t, &v) || v < lo || v > hi)
     bad(line, format("%s '%s' is not an integer in [%ld, %ld]", what, t.c_str(), lo, hi));
   return v;
 }
@@ -331,17 +330,10 @@ bool Condition::holds(double v) const {
 Mapping::Mapping(const char* text, const mjModel* m) : m_(m) {
   if (text == nullptr) lfd_adapter::raise(LFD_E_INVALID_ARGUMENT, "mapping text is NULL");
   if (m == nullptr) lfd_adapter::raise(LFD_E_INVALID_ARGUMENT, "model is NULL");
-  std::istringstream in(text);
-  std::string raw;
   int line = 0;
-  while (std::getline(in, raw)) {
-    ++line;
-    const size_t hash = raw.find('#');
-    if (hash != std::string::npos) raw.erase(hash);
-    std::istringstream ls(raw);
-    std::vector<std::string> tok;
-    for (std::string t; ls >> t;) tok.push_back(t);
-    if (!tok.empty()) parse_line(tok, line);
+  for (const lfd_adapter::TextLine& l : lfd_adapter::split_lines(text)) {
+    line = l.number;
+    parse_line(l.tokens, line);
   }
   if (obs_.empty()) bad(line, "the mapping has no 'obs' line; at least one is needed");
   if (actuators_.empty()) bad(line, "the mapping has no 'action' line; at least one is needed");

@@ -20,6 +20,7 @@
 #include "adapter_rng.h"
 #include "goal_tasks.h"
 #include "lfd/lfd.h"
+#include "mujoco/mj_test_util.h"
 
 namespace lfd_mujoco {
 namespace {
@@ -47,14 +48,8 @@ lfd_status create_error(const std::string& task, const Opts& opts) {
 }
 
 // Owns an lfd_env made from a task through liblfd's callback interface.
-struct Handle {
-  explicit Handle(const std::string& task, const Opts& opts = {}) {
-    lfd_adapter::make_env_handle(make(task, opts), &env);
-  }
-  ~Handle() { lfd_env_destroy(env); }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  lfd_env* env = nullptr;
+struct Handle : lfd_mujoco_test::EnvHandle {
+  explicit Handle(const std::string& task, const Opts& opts = {}) : EnvHandle(make(task, opts)) {}
 };
 
 // Offset of a named field (fails the test if absent).
@@ -359,36 +354,15 @@ TEST(GoalTasks, ExpertIsAFunctionOfTheObservation) {
 }
 
 TEST(GoalTasks, BadActionsAreRefusedThroughLiblfd) {
-  Handle h("push");
-  std::vector<float> obs(31), obs2(31);
-  float r = 0;
-  uint32_t flags = 0;
-  const std::vector<float> act = {0.1f, -0.2f, 0.3f, 0.0f};
-  EXPECT_EQ(lfd_env_step(h.env, act.data(), obs.data(), &r, &flags), LFD_E_STATE);
-  ASSERT_EQ(lfd_env_reset(h.env, 3, obs.data()), LFD_OK);
-  const std::vector<float> nan_act = {0.1f, std::numeric_limits<float>::quiet_NaN(), 0, 0};
-  EXPECT_EQ(lfd_env_step(h.env, nan_act.data(), obs.data(), &r, &flags), LFD_E_NUMERIC);
-  const std::vector<float> inf_act = {0, 0, 0, -std::numeric_limits<float>::infinity()};
-  EXPECT_EQ(lfd_env_step(h.env, inf_act.data(), obs.data(), &r, &flags), LFD_E_NUMERIC);
-  EXPECT_EQ(lfd_env_step(h.env, nullptr, obs.data(), &r, &flags), LFD_E_INVALID_ARGUMENT);
-  // The refused calls changed nothing: the next step equals a fresh env's.
-  ASSERT_EQ(lfd_env_step(h.env, act.data(), obs.data(), &r, &flags), LFD_OK) << lfd_last_error();
-  Handle fresh("push");
-  float r2 = 0;
-  ASSERT_EQ(lfd_env_reset(fresh.env, 3, obs2.data()), LFD_OK);
-  ASSERT_EQ(lfd_env_step(fresh.env, act.data(), obs2.data(), &r2, &flags), LFD_OK);
-  EXPECT_EQ(obs, obs2);
-  EXPECT_EQ(r, r2);
-  // Out-of-range actions are clipped to [-1, 1].
-  Handle a("pick_and_place"), b("pick_and_place");
-  ASSERT_EQ(lfd_env_reset(a.env, 5, obs.data()), LFD_OK);
-  ASSERT_EQ(lfd_env_reset(b.env, 5, obs2.data()), LFD_OK);
-  const std::vector<float> big = {5, -5, 3, -9}, unit = {1, -1, 1, -1};
-  ASSERT_EQ(lfd_env_step(a.env, big.data(), obs.data(), &r, &flags), LFD_OK);
-  ASSERT_EQ(lfd_env_step(b.env, unit.data(), obs2.data(), &r2, &flags), LFD_OK);
-  EXPECT_EQ(obs, obs2);
+  Handle h("push"), fresh("push"), a("push"), b("push");
+  lfd_mujoco_test::expect_liblfd_action_rules(h.env, fresh.env, a.env, b.env, 31,
+                                              {0.1f, -0.2f, 0.3f, 0.0f}, {5, -5, 3, -9},
+                                              {1, -1, 1, -1});
   // A NaN reaching the task directly (not through liblfd) is refused too.
   auto env = make("reach");
+  const std::vector<float> nan_act = {0.1f, std::numeric_limits<float>::quiet_NaN(), 0, 0};
+  float r = 0;
+  uint32_t flags = 0;
   std::vector<float> o(16);
   env->reset(1, o.data());
   EXPECT_THROW(env->step(nan_act.data(), o.data(), &r, &flags), AdapterError);

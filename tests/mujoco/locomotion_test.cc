@@ -21,6 +21,7 @@
 #include "lfd/lfd.h"
 #include "mj_env.h"
 #include "tasks.h"
+#include "mujoco/mj_test_util.h"
 
 namespace lfd_mujoco {
 namespace {
@@ -36,14 +37,8 @@ std::unique_ptr<AdapterEnv> make(const std::string& task, const Opts& opts = {})
 }
 
 // Owns an lfd_env made from a task through liblfd's callback interface.
-struct Handle {
-  explicit Handle(const std::string& task, const Opts& opts = {}) {
-    lfd_adapter::make_env_handle(make(task, opts), &env);
-  }
-  ~Handle() { lfd_env_destroy(env); }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  lfd_env* env = nullptr;
+struct Handle : lfd_mujoco_test::EnvHandle {
+  explicit Handle(const std::string& task, const Opts& opts = {}) : EnvHandle(make(task, opts)) {}
 };
 
 lfd_status config_error(const std::string& task, const Opts& opts) {
@@ -699,37 +694,9 @@ TEST(Locomotion, RandomAndZeroPolicyReturnsInExpectedRanges) {
 }
 
 TEST(Locomotion, BadActionsAreRefusedThroughLiblfd) {
-  Handle h("hopper");
-  std::vector<float> obs(11), obs2(11);
-  float r = 0;
-  uint32_t flags = 0;
-  std::vector<float> act = {0.1f, -0.2f, 0.3f};
-  EXPECT_EQ(lfd_env_step(h.env, act.data(), obs.data(), &r, &flags), LFD_E_STATE);
-  ASSERT_EQ(lfd_env_reset(h.env, 3, obs.data()), LFD_OK);
-  std::vector<float> nan_act = {0.1f, std::numeric_limits<float>::quiet_NaN(), 0.3f};
-  EXPECT_EQ(lfd_env_step(h.env, nan_act.data(), obs.data(), &r, &flags), LFD_E_NUMERIC);
-  std::vector<float> inf_act = {std::numeric_limits<float>::infinity(), 0, 0};
-  EXPECT_EQ(lfd_env_step(h.env, inf_act.data(), obs.data(), &r, &flags), LFD_E_NUMERIC);
-  EXPECT_EQ(lfd_env_step(h.env, nullptr, obs.data(), &r, &flags), LFD_E_INVALID_ARGUMENT);
-  // The refused calls changed nothing: the next step equals a fresh env's.
-  ASSERT_EQ(lfd_env_step(h.env, act.data(), obs.data(), &r, &flags), LFD_OK) << lfd_last_error();
-  Handle fresh("hopper");
-  float r2 = 0;
-  ASSERT_EQ(lfd_env_reset(fresh.env, 3, obs2.data()), LFD_OK);
-  ASSERT_EQ(lfd_env_step(fresh.env, act.data(), obs2.data(), &r2, &flags), LFD_OK);
-  EXPECT_EQ(obs, obs2);
-  EXPECT_EQ(r, r2);
-  // Out-of-range actions are clipped to the ctrlrange by liblfd.
-  Handle a("walker2d"), b("walker2d");
-  std::vector<float> oa(17), ob(17);
-  ASSERT_EQ(lfd_env_reset(a.env, 5, oa.data()), LFD_OK);
-  ASSERT_EQ(lfd_env_reset(b.env, 5, ob.data()), LFD_OK);
-  const std::vector<float> big = {5, -5, 5, -5, 5, -5}, unit = {1, -1, 1, -1, 1, -1};
-  float ra = 0, rb = 0;
-  ASSERT_EQ(lfd_env_step(a.env, big.data(), oa.data(), &ra, &flags), LFD_OK);
-  ASSERT_EQ(lfd_env_step(b.env, unit.data(), ob.data(), &rb, &flags), LFD_OK);
-  EXPECT_EQ(oa, ob);
-  EXPECT_EQ(ra, rb);
+  Handle h("hopper"), fresh("hopper"), a("hopper"), b("hopper");
+  lfd_mujoco_test::expect_liblfd_action_rules(h.env, fresh.env, a.env, b.env, 11,
+                                              {0.1f, -0.2f, 0.3f}, {5, -5, 5}, {1, -1, 1});
 }
 
 TEST(Locomotion, GetSetStateReplaysExactly) {

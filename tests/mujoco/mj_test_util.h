@@ -1,5 +1,6 @@
 // Shared pieces of the MuJoCo adapter tests: a small cart-pole model, a
-// mapping over it, and temp-file helpers.
+// mapping over it, temp-file helpers, an lfd_env wrapper for task objects,
+// and the action rules every adapter env must show through liblfd.
 #ifndef LFD_TESTS_MUJOCO_MJ_TEST_UTIL_H_
 #define LFD_TESTS_MUJOCO_MJ_TEST_UTIL_H_
 
@@ -10,7 +11,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
+#include <memory>
 #include <string>
+#include <vector>
+
+#include "adapter_env.h"
+#include "lfd/lfd.h"
 
 namespace lfd_mujoco_test {
 
@@ -83,6 +90,51 @@ inline mjModel* load_text(const std::string& xml, char* err = nullptr, int err_s
                           err ? err_size : static_cast<int>(sizeof(local)));
   std::remove(path.c_str());
   return m;
+}
+
+// An adapter env wrapped as an lfd_env (public API), destroyed at scope exit.
+struct EnvHandle {
+  explicit EnvHandle(std::unique_ptr<lfd_adapter::AdapterEnv> e) {
+    lfd_adapter::make_env_handle(std::move(e), &env);
+  }
+  ~EnvHandle() { lfd_env_destroy(env); }
+  EnvHandle(const EnvHandle&) = delete;
+  EnvHandle& operator=(const EnvHandle&) = delete;
+  lfd_env* env = nullptr;
+};
+
+// What liblfd guarantees every adapter env: step before reset is LFD_E_STATE;
+// NaN, Inf and NULL actions are refused before they reach the task and
+// change nothing (afterwards `env` steps exactly like the untouched `fresh`
+// with the same seed); out-of-range actions are clipped (`big` steps like
+// `unit`, its clipped value, on two more fresh envs a and b).
+inline void expect_liblfd_action_rules(lfd_env* env, lfd_env* fresh, lfd_env* a, lfd_env* b,
+                                       uint32_t obs_dim, const std::vector<float>& act,
+                                       const std::vector<float>& big,
+                                       const std::vector<float>& unit) {
+  std::vector<float> obs(obs_dim), obs2(obs_dim);
+  float r = 0, r2 = 0;
+  uint32_t flags = 0;
+  EXPECT_EQ(lfd_env_step(env, act.data(), obs.data(), &r, &flags), LFD_E_STATE);
+  ASSERT_EQ(lfd_env_reset(env, 3, obs.data()), LFD_OK);
+  for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                    -std::numeric_limits<float>::infinity()}) {
+    std::vector<float> bad_act = act;
+    bad_act[act.size() / 2] = bad;
+    EXPECT_EQ(lfd_env_step(env, bad_act.data(), obs.data(), &r, &flags), LFD_E_NUMERIC);
+  }
+  EXPECT_EQ(lfd_env_step(env, nullptr, obs.data(), &r, &flags), LFD_E_INVALID_ARGUMENT);
+  ASSERT_EQ(lfd_env_step(env, act.data(), obs.data(), &r, &flags), LFD_OK) << lfd_last_error();
+  ASSERT_EQ(lfd_env_reset(fresh, 3, obs2.data()), LFD_OK);
+  ASSERT_EQ(lfd_env_step(fresh, act.data(), obs2.data(), &r2, &flags), LFD_OK);
+  EXPECT_EQ(obs, obs2);
+  EXPECT_EQ(r, r2);
+  ASSERT_EQ(lfd_env_reset(a, 5, obs.data()), LFD_OK);
+  ASSERT_EQ(lfd_env_reset(b, 5, obs2.data()), LFD_OK);
+  ASSERT_EQ(lfd_env_step(a, big.data(), obs.data(), &r, &flags), LFD_OK);
+  ASSERT_EQ(lfd_env_step(b, unit.data(), obs2.data(), &r2, &flags), LFD_OK);
+  EXPECT_EQ(obs, obs2);
+  EXPECT_EQ(r, r2);
 }
 
 }  // namespace lfd_mujoco_test
