@@ -98,3 +98,28 @@ TEST(ConfigTest, ShortestDoubleTextRoundTrips) {
 
 }  // namespace
 }  // namespace lfd
+
+namespace lfd {
+namespace {
+
+TEST(OptionCatalogTest, RecordsEveryOptionAskedWhileAlive) {
+  Config empty;
+  {
+    OptionCatalog catalog;
+    ConfigReader r(empty, "test");
+    r.get_double("rate", 0.5, 0, 1);
+    r.get_int("horizon", 50, 1, 100);
+    r.get_bool("fast", false);
+    r.get_choice("reward", "dense", {"dense", "sparse"});
+    r.get_double("rate", 0.7, 0, 1);  // asked again: the first ask wins
+    EXPECT_EQ(catalog.text(),
+              "rate=0.5 [0..1]; horizon=50 [1..100]; fast=false (true|false); "
+              "reward=dense (dense|sparse)");
+  }
+  // Without a catalog nothing is recorded (and nothing breaks).
+  ConfigReader r(empty, "test");
+  EXPECT_EQ(r.get_int("horizon", 5, 1, 10), 5);
+}
+
+}  // namespace
+}  // namespace lfd
