@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/error.h"
+
 namespace lfd {
 
 RunningNormalizer::RunningNormalizer(uint32_t dim, double clip, double eps)
@@ -33,10 +35,40 @@ void RunningNormalizer::update(const float* rows, uint64_t n) {
 }
 
 std::vector<double> RunningNormalizer::variance() const {
-  std::vector<double> v(mean_.size(), 1.0);
-  if (count_ > 1.0)
-    for (size_t i = 0; i < v.size(); ++i) v[i] = m2_[i] / count_;
+  std::vector<double> v(mean_.size());
+  for (uint32_t i = 0; i < dim(); ++i) v[i] = variance(i);
   return v;
+}
+
+double RunningNormalizer::variance(uint32_t i) const {
+  return count_ > 1.0 ? m2_[i] / count_ : 1.0;
+}
+
+std::vector<double> RunningNormalizer::state() const {
+  std::vector<double> s = {count_, clip_, eps_};
+  s.insert(s.end(), mean_.begin(), mean_.end());
+  s.insert(s.end(), m2_.begin(), m2_.end());
+  return s;
+}
+
+void RunningNormalizer::set_state(const std::vector<double>& s) {
+  if (s.size() < 3 || (s.size() - 3) % 2 != 0)
+    fail(LFD_E_FORMAT, "normalizer state has %zu values; expected 3 + 2 * dim", s.size());
+  for (double v : s)
+    if (!std::isfinite(v)) fail(LFD_E_FORMAT, "normalizer state holds a non-finite value");
+  const size_t d = (s.size() - 3) / 2;
+  if (s[0] < 0.0 || !(s[1] > 0.0) || !(s[2] > 0.0))
+    fail(LFD_E_FORMAT,
+         "normalizer state has count %g, clip %g, eps %g; expected count >= 0 and clip, eps > 0",
+         s[0], s[1], s[2]);
+  for (size_t i = 0; i < d; ++i)
+    if (s[3 + d + i] < 0.0) fail(LFD_E_FORMAT, "normalizer state has a negative m2");
+  count_ = s[0];
+  clip_ = s[1];
+  eps_ = s[2];
+  mean_.assign(s.begin() + 3, s.begin() + 3 + static_cast<std::ptrdiff_t>(d));
+  m2_.assign(s.begin() + 3 + static_cast<std::ptrdiff_t>(d), s.end());
+  refresh();
 }
 
 void RunningNormalizer::refresh() {

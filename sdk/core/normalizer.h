@@ -24,9 +24,18 @@ class RunningNormalizer {
 
   const std::vector<double>& mean() const { return mean_; }
   std::vector<double> variance() const;
+  // Variance of component i (1 until more than one sample was seen).
+  double variance(uint32_t i) const;
   double clip() const { return clip_; }
   double eps() const { return eps_; }
-  // Restores from stored statistics (snapshot/checkpoint).
+  // Exact state for checkpoints: [count, clip, eps, mean..., m2...]
+  // (3 + 2 * dim doubles); set_state(state()) restores bit for bit, so a
+  // resumed run normalizes exactly as an uninterrupted one.
+  std::vector<double> state() const;
+  // Throws LFD_E_FORMAT for a wrong size or invalid values.
+  void set_state(const std::vector<double>& s);
+  // Restores from stored mean and variance (snapshots; not bit-exact for
+  // further updates, which need the exact m2 of state()).
   void set(const std::vector<double>& mean, const std::vector<double>& var,
            double count, double clip, double eps);
   // The exact float shift and scale apply() uses.

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <vector>
 
+#include "core/error.h"
+#include "core/rng.h"
+
 namespace lfd {
 namespace {
 
@@ -57,6 +60,50 @@ TEST(RunningNormalizerTest, SetRestoresTheSameTransform) {
   b.set(a.mean(), a.variance(), a.count(), a.clip(), a.eps());
   EXPECT_EQ(a.shift(), b.shift());
   EXPECT_EQ(a.scale(), b.scale());
+}
+
+}  // namespace
+}  // namespace lfd
+
+namespace lfd {
+namespace {
+
+std::vector<float> state_test_rows(uint64_t seed, size_t n, uint32_t d) {
+  Rng rng(seed);
+  std::vector<float> v(n * d);
+  for (size_t i = 0; i < v.size(); ++i)
+    v[i] = static_cast<float>(3.0 * rng.normal() + (i % d == 0 ? 5.0 : -1.0));
+  return v;
+}
+
+TEST(RunningNormalizerTest, ExactStateRoundTripContinuesBitForBit) {
+  const uint32_t d = 3;
+  const auto rows = state_test_rows(2, 400, d);
+  RunningNormalizer a(d, 5.0);
+  a.update(rows.data(), 123);
+  RunningNormalizer b;
+  b.set_state(a.state());
+  a.update(rows.data() + 123 * d, 277);
+  b.update(rows.data() + 123 * d, 277);
+  EXPECT_EQ(a.state(), b.state());
+  EXPECT_EQ(a.shift(), b.shift());
+  EXPECT_EQ(a.scale(), b.scale());
+  EXPECT_EQ(b.clip(), 5.0);
+  EXPECT_EQ(a.variance(1), a.variance()[1]);
+}
+
+TEST(RunningNormalizerTest, RejectsBadState) {
+  RunningNormalizer s;
+  EXPECT_THROW(s.set_state({1.0, 10.0}), Error);
+  EXPECT_THROW(s.set_state({1.0, 10.0, 1e-8, 0.0}), Error);        // odd size
+  EXPECT_THROW(s.set_state({1.0, 10.0, 1e-8, 0.0, -1.0}), Error);  // negative m2
+  EXPECT_THROW(s.set_state({1.0, 10.0, 1e-8, NAN, 1.0}), Error);
+  try {
+    s.set_state({-1.0, 10.0, 1e-8});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), LFD_E_FORMAT);
+  }
 }
 
 }  // namespace
