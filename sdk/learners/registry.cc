@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "learners/bc/bc.h"
 #include "learners/learner.h"
+#include "learners/ppo/ppo.h"
 
 namespace lfd {
 
@@ -10,6 +11,8 @@ const std::vector<LearnerInfo>& learner_registry() {
   static const std::vector<LearnerInfo> registry = {
       {"bc", "behavior cloning (MSE, Gaussian NLL, or cross-entropy), optionally level-weighted",
        [](const Config& c) { return std::unique_ptr<Learner>(new BcLearner(c)); }},
+      {"ppo", "proximal policy optimization (online; Gaussian or categorical policy)",
+       [](const Config& c) { return std::unique_ptr<Learner>(new PpoLearner(c)); }},
   };
   return registry;
 }
