@@ -41,13 +41,14 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
   return s;
 }
 
-std::vector<std::string> split_tasks(const char* list) {
+// The non-empty parts of `list` between `sep` characters (NULL = none).
+std::vector<std::string> split_nonempty(const char* list, char sep) {
   std::vector<std::string> out;
   if (list == nullptr) return out;
-  std::string s = list;
+  const std::string s = list;
   size_t i = 0;
   while (i < s.size()) {
-    size_t j = s.find(',', i);
+    size_t j = s.find(sep, i);
     if (j == std::string::npos) j = s.size();
     if (j > i) out.push_back(s.substr(i, j - i));
     i = j + 1;
@@ -87,7 +88,7 @@ LoadedAdapter open_adapter(const std::string& prefix) {
       a.prefix = prefix;
       a.path = path;
       a.table = t;
-      a.tasks = split_tasks(t->tasks);
+      a.tasks = split_nonempty(t->tasks, ',');
       return a;
     }
   }
@@ -103,17 +104,7 @@ LoadedAdapter open_adapter(const std::string& prefix) {
 }  // namespace
 
 std::vector<std::string> adapter_search_dirs() {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("LFD_ADAPTER_PATH")) {
-    std::string s = env;
-    size_t i = 0;
-    while (i <= s.size()) {
-      size_t j = s.find(':', i);
-      if (j == std::string::npos) j = s.size();
-      if (j > i) dirs.push_back(s.substr(i, j - i));
-      i = j + 1;
-    }
-  }
+  std::vector<std::string> dirs = split_nonempty(std::getenv("LFD_ADAPTER_PATH"), ':');
   const std::string own = own_dir();
   if (!own.empty() && std::find(dirs.begin(), dirs.end(), own) == dirs.end())
     dirs.push_back(own);

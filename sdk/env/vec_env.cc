@@ -4,17 +4,13 @@
 #include <chrono>
 
 #include "core/error.h"
+#include "core/rng.h"
 
 namespace lfd {
 
 uint64_t episode_seed(uint64_t seed, uint32_t index, uint64_t episode) {
-  // splitmix64 finalizer over an injective-enough combination.
-  auto mix = [](uint64_t z) {
-    z += 0x9e3779b97f4a7c15ull;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  };
+  // splitmix64 (core/rng.h) as a mixing function over the three values.
+  auto mix = [](uint64_t z) { return splitmix64(z); };
   return mix(mix(mix(seed) ^ (uint64_t{index} + 1)) ^ episode);
 }
 
