@@ -32,16 +32,21 @@ std::vector<std::string> task_specs() {
       ',');
 }
 
+// lfd_env_describe of a task: its options with defaults.
+std::string describe(const std::string& spec) {
+  return read_string([&](char* buf, size_t cap, size_t* len) {
+           return lfd_env_describe(spec.c_str(), buf, cap, len);
+         }, "the task description").value_or("");
+}
+
 // The choices of the task's "reward" and "actions" options, from
-// lfd_env_describe ("reward=dense (dense|sparse_progress): ...").
-std::string variants(const std::string& spec) {
-  const std::string text =
-      read_string([&](char* buf, size_t cap, size_t* len) {
-        return lfd_env_describe(spec.c_str(), buf, cap, len);
-      }, "the task description").value_or("");
+// a task description ("reward=dense (dense|sparse_progress): ...").
+std::string variants(const std::string& description) {
   std::string out;
-  for (const std::string& raw : split(text, ';')) {
-    const std::string entry = raw.substr(raw.find_first_not_of(' '));
+  for (const std::string& raw : split(description, ';')) {
+    const size_t start = raw.find_first_not_of(' ');
+    if (start == std::string::npos) continue;
+    const std::string entry = raw.substr(start);
     for (const char* key : {"reward=", "actions="}) {
       if (entry.compare(0, std::strlen(key), key) != 0) continue;
       const size_t open = entry.find('('), close = entry.find(')');
@@ -85,16 +90,12 @@ int run_envs(bool verbose) {
       action += format(" [%g, %g]", low[0], high[0]);
       if (info.act_dim > 1) action += "...";
     }
+    const std::string description = describe(spec_text);
     table.add_row({spec, std::to_string(info.obs_dim), action,
                    info.horizon ? std::to_string(info.horizon) : "none",
-                   info.has_expert ? "yes" : "no", variants(spec_text),
+                   info.has_expert ? "yes" : "no", variants(description),
                    fields.empty() ? "-" : fields});
-    if (verbose) {
-      const std::string d = read_string([&](char* buf, size_t cap, size_t* len) {
-        return lfd_env_describe(spec, buf, cap, len);
-      }, "the task description").value_or("");
-      options += spec_text + ": " + d + "\n";
-    }
+    if (verbose) options += spec_text + ": " + description + "\n";
     ++available;
   }
   std::printf("%s", table.render().c_str());
