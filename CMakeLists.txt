@@ -12,6 +12,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+include(GNUInstallDirs)
+
 option(LFD_BUILD_TESTS "Build the GoogleTest suites and ABI tests" ON)
 option(LFD_BUILD_BENCH "Build the benchmarks" ON)
 option(LFD_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
@@ -104,7 +106,7 @@ lfd_area(lfd_env DIRS sdk/env DEPS lfd_core ${CMAKE_DL_LIBS})
 lfd_area(lfd_policy DIRS sdk/policy DEPS lfd_data)
 lfd_area(lfd_rl DIRS sdk/rl DEPS lfd_policy lfd_env)
 lfd_area(lfd_eval DIRS sdk/eval DEPS lfd_policy lfd_env)
-lfd_area(lfd_learners DIRS sdk/learners sdk/learners/bc sdk/learners/ppo DEPS lfd_rl lfd_eval)
+lfd_area(lfd_learners DIRS sdk/learners sdk/learners/bc sdk/learners/ppo sdk/learners/trpo DEPS lfd_rl lfd_eval)
 
 # ---- liblfd.so: the C ABI.
 file(GLOB LFD_CAPI_SOURCES CONFIGURE_DEPENDS sdk/capi/*.cc)
@@ -132,6 +134,11 @@ set_target_properties(lfd_cli PROPERTIES OUTPUT_NAME lfd
   BUILD_RPATH "${CMAKE_BINARY_DIR}/lib" INSTALL_RPATH "$ORIGIN/../lib")
 target_link_libraries(lfd_cli PRIVATE lfd)
 target_compile_options(lfd_cli PRIVATE ${LFD_WARNINGS})
+# Committed expert snapshots (experts/): found in the source tree by a build
+# tree's lfd, in share/lfd/experts once installed.
+target_compile_definitions(lfd_cli PRIVATE
+  LFD_CLI_SOURCE_EXPERTS_DIR="${CMAKE_SOURCE_DIR}/experts"
+  LFD_CLI_INSTALLED_EXPERTS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/lfd/experts")
 
 if(LFD_BUILD_ADAPTERS AND EXISTS ${CMAKE_SOURCE_DIR}/adapters/CMakeLists.txt)
   add_subdirectory(adapters)
@@ -145,6 +152,7 @@ if(LFD_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-include(GNUInstallDirs)
 install(TARGETS lfd lfd_cli)
+install(DIRECTORY experts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lfd/experts
+  FILES_MATCHING PATTERN "*.lfdp")
 install(DIRECTORY include/lfd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -68,6 +68,60 @@ struct InfoOptions {
 };
 int run_info(const InfoOptions& options);
 
+// `lfd demos generate`: one dataset with several quality levels (level i is
+// the i-th spec of `levels`, 0 = best); docs/demos.md has the level grammar.
+struct GenerateOptions {
+  std::string env;
+  std::vector<std::string> levels;       // e.g. "expert", "expert+noise=0.3", "random"
+  std::vector<uint32_t> episodes = {10};  // one count for all levels, or one per level
+  uint64_t seed = 0;
+  bool only_successful = false;          // keep only successful episodes (every level)
+  uint32_t max_attempts = 0;             // per level, with only_successful (0 = 100 x episodes)
+  std::string experts_dir;               // "" = default_experts_dir()
+  std::string out;
+  bool force = false;
+};
+int run_generate(const GenerateOptions& options);
+
+// `lfd demos stats FILE`: episodes, return and success per quality level,
+// and how each level was made (the dataset's metadata).
+struct StatsOptions {
+  std::string file;
+  bool json = false;
+};
+int run_stats(const StatsOptions& options);
+
+// `lfd expert train --env E`: PPO on the dense reward with the task's preset
+// (docs/experts.md), evaluated and saved as the task's expert snapshot.
+struct ExpertTrainOptions {
+  std::string env;
+  std::vector<std::string> config;       // key=value over the preset
+  uint64_t steps = 0;                    // 0 = the preset's
+  uint64_t seed = 0;
+  std::vector<uint64_t> keep_at;         // also save snapshots at these env steps
+  std::string curve;                     // learning-curve CSV ("" = none)
+  uint32_t eval_episodes = 20;
+  std::string out;                       // "" = the experts dir's file for the task
+  bool force = false;
+};
+int run_expert_train(const ExpertTrainOptions& options);
+// `lfd expert list`: every task, its expert (snapshot file or scripted) and
+// the snapshot's recorded return.
+int run_expert_list(const std::string& experts_dir);
+
+// `lfd plot`: learning curves (CSV written by the online learners) as SVG.
+// Files whose names differ only in a seed part ("_seed3", "-s3") are one
+// group, drawn as their mean with a band (min..max over the group).
+struct PlotOptions {
+  std::vector<std::string> files;
+  std::string out;
+  std::string x = "steps";               // column on the x axis
+  std::vector<std::string> y = {"eval_return"};  // one panel per column
+  std::string title;
+  bool force = false;
+};
+int run_plot(const PlotOptions& options);
+
 // verbose: also each task's options (lfd_env_describe).
 int run_envs(bool verbose);
 int run_version();

@@ -121,6 +121,83 @@ int run(int argc, char** argv) {
   record->add_flag("--force", rec.force, "overwrite the output if it exists");
   record->add_flag("--append", rec.append, "add the episodes to the output if it exists");
 
+  GenerateOptions gen;
+  CLI::App* generate = demos->add_subcommand(
+      "generate",
+      "Generate one dataset of graded quality: level i from the i-th --levels spec (0 = best)");
+  generate->add_option("--env", gen.env, kSpecHelp)->required();
+  generate
+      ->add_option("--levels", gen.levels,
+                   "level sources, best first, e.g. expert,expert+noise=0.3,expert+eps=0.5,random "
+                   "(docs/demos.md)")
+      ->required()
+      ->delimiter(',');
+  generate
+      ->add_option("--episodes", gen.episodes,
+                   "episodes per level: one count for all, or one per level")
+      ->delimiter(',')
+      ->capture_default_str();
+  generate->add_option("--seed", gen.seed, "seed of the first episode")->capture_default_str();
+  generate->add_flag("--only-successful", gen.only_successful,
+                     "keep only successful episodes in every level");
+  generate
+      ->add_option("--max-attempts", gen.max_attempts,
+                   "with --only-successful, episodes tried per level before giving up "
+                   "(0 = 100 x episodes)")
+      ->capture_default_str();
+  generate->add_option("--experts", gen.experts_dir,
+                       "folder of expert snapshots (default: $LFD_EXPERTS_DIR or lfd's experts/)");
+  generate->add_option("-o,--out", gen.out, "output dataset (.lfdd)")->required();
+  generate->add_flag("--force", gen.force, "overwrite the output if it exists");
+
+  StatsOptions st;
+  CLI::App* stats =
+      demos->add_subcommand("stats", "Return and success per quality level of a dataset");
+  stats->add_option("file", st.file, "dataset (.lfdd)")->required()->check(CLI::ExistingFile);
+  stats->add_flag("--json", st.json, "print the statistics as JSON");
+
+  CLI::App* expert = app.add_subcommand("expert", "Expert demonstrators (PPO snapshots)");
+  expert->require_subcommand(1);
+  ExpertTrainOptions et;
+  CLI::App* expert_train = expert->add_subcommand(
+      "train", "Train a PPO expert on a task's dense reward with its preset and save it");
+  expert_train->add_option("--env", et.env, kSpecHelp)->required();
+  expert_train->add_option("--config", et.config, "PPO setting key=value over the preset");
+  expert_train->add_option("--steps", et.steps, "env steps (0 = the preset's)")
+      ->capture_default_str();
+  expert_train->add_option("--seed", et.seed, "training seed")->capture_default_str();
+  expert_train
+      ->add_option("--keep-at", et.keep_at,
+                   "also save the policy at these env steps (earlier checkpoints, for "
+                   "weaker demonstrators)")
+      ->delimiter(',');
+  expert_train->add_option("--curve", et.curve, "write the learning curve (CSV) here");
+  expert_train->add_option("--eval-episodes", et.eval_episodes, "episodes of the final evaluation")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  expert_train->add_option("-o,--out", et.out,
+                           "output policy (default: the experts folder's file for the task)");
+  expert_train->add_flag("--force", et.force, "overwrite existing output files");
+  std::string expert_list_dir;
+  CLI::App* expert_list =
+      expert->add_subcommand("list", "Every task's expert: snapshot file or scripted controller");
+  expert_list->add_option("--experts", expert_list_dir,
+                          "folder of expert snapshots (default: $LFD_EXPERTS_DIR or lfd's "
+                          "experts/)");
+
+  PlotOptions pl;
+  CLI::App* plot = app.add_subcommand(
+      "plot", "Draw learning curves (CSV from online learners) as SVG; seeds of a run are "
+              "averaged with a min-max band");
+  plot->add_option("files", pl.files, "curve files (.csv)")->required()->check(CLI::ExistingFile);
+  plot->add_option("-o,--out", pl.out, "output image (.svg)")->required();
+  plot->add_option("--x", pl.x, "column on the x axis")->capture_default_str();
+  plot->add_option("--y", pl.y, "column(s) to plot, one panel each")
+      ->delimiter(',')
+      ->capture_default_str();
+  plot->add_option("--title", pl.title, "title above the plot");
+  plot->add_flag("--force", pl.force, "overwrite the output if it exists");
+
   TrainOptions tr;
   CLI::App* train =
       app.add_subcommand("train", "Train a learner on demonstrations and save the policy");
@@ -184,6 +261,11 @@ int run(int argc, char** argv) {
   }
   if (*quickstart) return run_quickstart(qs);
   if (*record) return run_record(rec);
+  if (*generate) return run_generate(gen);
+  if (*stats) return run_stats(st);
+  if (*expert_train) return run_expert_train(et);
+  if (*expert_list) return run_expert_list(expert_list_dir);
+  if (*plot) return run_plot(pl);
   if (*train) return run_train(tr);
   if (*eval) return run_eval(ev);
   if (*info) return run_info(in);

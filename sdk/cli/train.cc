@@ -12,8 +12,10 @@
 namespace lfd::cli {
 
 int run_train(const TrainOptions& o) {
-  if (o.demos.empty() && o.resume.empty()) {
-    throw UsageError("give --demos FILE (or --resume CHECKPOINT)");
+  if (o.demos.empty() && o.resume.empty() && o.env.empty()) {
+    throw UsageError(
+        "give --demos FILE (offline learners), --env SPEC (online learners) or --resume "
+        "CHECKPOINT");
   }
   if (!o.resume.empty() && !o.config.empty()) {
     throw UsageError("--config does not apply with --resume (the checkpoint holds the config)");
@@ -65,8 +67,10 @@ int run_train(const TrainOptions& o) {
     std::printf("trained %s on %llu episodes (%llu steps) from %zu file(s)\n", pi.algorithm,
                 static_cast<unsigned long long>(episodes), static_cast<unsigned long long>(steps),
                 o.demos.size());
-  } else {
+  } else if (!o.resume.empty()) {
     std::printf("resumed %s from %s\n", pi.algorithm, o.resume.c_str());
+  } else {
+    std::printf("trained %s online in %s\n", pi.algorithm, env_info(env.get()).name);
   }
   // Progress reports are sampled; the snapshot's metadata, if the learner
   // writes it, has the final numbers.
