@@ -104,4 +104,24 @@ Config make_config(const std::vector<std::string>& items) {
   return cfg;
 }
 
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  size_t i = 0;
+  while (i < text.size()) {
+    size_t j = text.find(sep, i);
+    if (j == std::string::npos) j = text.size();
+    if (j > i) parts.push_back(text.substr(i, j - i));
+    i = j + 1;
+  }
+  return parts;
+}
+
+std::vector<std::string> task_specs() {
+  return split(
+      read_string([](char* buf, size_t cap, size_t* len) { return lfd_env_list(buf, cap, len); },
+                  "the task list")
+          .value_or(""),
+      ',');
+}
+
 }  // namespace lfd::cli

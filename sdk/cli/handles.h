@@ -69,6 +69,12 @@ std::optional<std::string> read_string(
 std::optional<std::string> dataset_metadata(const lfd_dataset* ds, const std::string& key);
 std::optional<std::string> policy_metadata(const lfd_policy* policy, const std::string& key);
 
+// The non-empty pieces of text between separators.
+std::vector<std::string> split(const std::string& text, char sep);
+// Every task spec lfd_env_list names: built-in tasks and those of each
+// adapter library found.
+std::vector<std::string> task_specs();
+
 // Parses "key=value" items into a config (nullptr when items is empty).
 // A missing '=' is a UsageError.
 Config make_config(const std::vector<std::string>& items);

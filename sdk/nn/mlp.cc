@@ -107,8 +107,19 @@ Mlp::Mlp(const MlpSpec& spec, Rng& rng) {
   for (size_t k = 0; k < layers_.size(); ++k) {
     const Layer& l = layers_[k];
     const bool last = k + 1 == layers_.size();
-    const float gain = last ? spec.output_init_scale : init_gain(l.activation);
-    Eigen::Map<Matrix>(params_.data() + l.w, l.out, l.in) = gain * orthogonal(l.out, l.in, rng);
+    Eigen::Map<Matrix> w(params_.data() + l.w, l.out, l.in);
+    if (spec.init == MlpInit::kFanInUniform) {
+      const double bound = 1.0 / std::sqrt(static_cast<double>(l.in));
+      for (Eigen::Index j = 0; j < w.cols(); ++j)
+        for (Eigen::Index i = 0; i < w.rows(); ++i)
+          w(i, j) = static_cast<float>(rng.uniform(-bound, bound));
+      if (last) w *= spec.output_init_scale;
+      for (uint32_t i = 0; i < l.out; ++i)
+        params_[static_cast<Eigen::Index>(l.b + i)] = static_cast<float>(rng.uniform(-bound, bound));
+    } else {
+      const float gain = last ? spec.output_init_scale : init_gain(l.activation);
+      w = gain * orthogonal(l.out, l.in, rng);
+    }
     if (l.layer_norm) params_.segment(static_cast<Eigen::Index>(l.gain), l.out).setOnes();
   }
 }

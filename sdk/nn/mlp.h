@@ -13,6 +13,9 @@
 // normal matrix, signs fixed by R's diagonal) times a gain: sqrt(2) for relu,
 // 5/3 for tanh, 1 for identity hidden layers; the output layer uses gain 1 times
 // MlpSpec::output_init_scale. Biases 0, layer-norm gains 1 and biases 0.
+// MlpInit::kFanInUniform instead draws W and b from U(-1/sqrt(in), 1/sqrt(in))
+// (PyTorch's nn.Linear default, which SB3 keeps when ortho_init=False; the
+// output scale still multiplies the last layer's W).
 //
 // The dense work runs in nn/kernels.h, whose variant (generic, AVX2, AVX-512)
 // is chosen from the CPU at run time: results are bit-identical run to run on
@@ -34,6 +37,8 @@
 
 namespace lfd::nn {
 
+enum class MlpInit { kOrthogonal, kFanInUniform };
+
 struct MlpSpec {
   uint32_t input_dim = 0;
   std::vector<uint32_t> hidden;                          // widths of hidden layers
@@ -42,6 +47,7 @@ struct MlpSpec {
   Activation output_activation = Activation::kIdentity;  // last layer
   bool layer_norm = false;          // LayerNorm on hidden layers (before activation)
   float output_init_scale = 1.0f;   // scales the last layer's initial weights
+  MlpInit init = MlpInit::kOrthogonal;
 };
 
 class Mlp {

@@ -29,7 +29,8 @@ ActorCritic::ActorCritic(const ActorCriticSpec& spec, Rng& rng)
   ps.hidden = spec.hidden;
   ps.activation = spec.activation;
   ps.output_dim = pi_outputs(act_space_);
-  ps.output_init_scale = 0.01f;
+  ps.output_init_scale = spec.ortho_init ? 0.01f : 1.0f;
+  ps.init = spec.ortho_init ? nn::MlpInit::kOrthogonal : nn::MlpInit::kFanInUniform;
   pi_ = nn::Mlp(ps, rng);
   nn::MlpSpec vs = ps;
   vs.output_dim = 1;

@@ -24,6 +24,10 @@ struct ActorCriticSpec {
   std::vector<uint32_t> hidden = {64, 64};
   Activation activation = Activation::kTanh;
   float log_std_init = 0.0f;
+  // Orthogonal init with output scales 0.01 (pi) and 1 (vf), as the usual PPO
+  // implementations; false: nn::MlpInit::kFanInUniform for every layer, no
+  // output scaling (SB3's ortho_init=False, which RL Zoo's MuJoCo presets use).
+  bool ortho_init = true;
 };
 
 class ActorCritic {

@@ -45,6 +45,7 @@ PpoLearner::PpoLearner(const Config& cfg) {
       r.get_choice("activation", "tanh", {"tanh", "relu"}) == "tanh" ? Activation::kTanh
                                                                        : Activation::kRelu;
   net_.log_std_init = static_cast<float>(r.get_double("log_std_init", 0.0, -20.0, 2.0));
+  net_.ortho_init = r.get_bool("ortho_init", true);
   col_.normalize_obs = r.get_bool("normalize_obs", true);
   col_.normalize_reward = r.get_bool("normalize_reward", true);
   col_.obs_clip = r.get_double("obs_clip", 10.0, 1e-3, 1e6);

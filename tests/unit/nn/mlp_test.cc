@@ -171,6 +171,31 @@ TEST(Mlp, InitIsOrthogonalAndScaled) {
   EXPECT_EQ(m.bias(0).cwiseAbs().maxCoeff(), 0.0f);
 }
 
+// PyTorch's nn.Linear default: W and b uniform in +-1/sqrt(fan_in); the
+// output scale multiplies only the last W.
+TEST(Mlp, FanInUniformInitStaysInItsBoundsAndFillsThem) {
+  Rng rng(3);
+  MlpSpec s;
+  s.input_dim = 64;
+  s.hidden = {256};
+  s.output_dim = 4;
+  s.init = MlpInit::kFanInUniform;
+  s.output_init_scale = 0.5f;
+  Mlp m(s, rng);
+  const float b0 = 1.0f / 8.0f, b1 = 1.0f / 16.0f;
+  const Matrix w0 = m.weight(0);
+  EXPECT_LE(w0.cwiseAbs().maxCoeff(), b0);
+  EXPECT_GT(w0.cwiseAbs().maxCoeff(), 0.95f * b0);
+  // Uniform on [-b, b]: mean 0, variance b^2 / 3.
+  EXPECT_NEAR(w0.mean(), 0.0f, 0.01f * b0);
+  EXPECT_NEAR(w0.array().square().mean(), b0 * b0 / 3.0f, 0.05f * b0 * b0);
+  EXPECT_LE(m.bias(0).cwiseAbs().maxCoeff(), b0);
+  EXPECT_GT(m.bias(0).cwiseAbs().maxCoeff(), 0.5f * b0);
+  EXPECT_LE(m.weight(1).cwiseAbs().maxCoeff(), 0.5f * b1);
+  EXPECT_GT(m.weight(1).cwiseAbs().maxCoeff(), 0.4f * b1);
+  EXPECT_LE(m.bias(1).cwiseAbs().maxCoeff(), b1);  // the bias is not scaled
+}
+
 TEST(Mlp, SameSeedGivesBitIdenticalParams) {
   Rng a(42), b(42), c(43);
   const Mlp ma(small_spec(Activation::kTanh, true), a);
