@@ -601,15 +601,25 @@ typedef struct lfd_record_options {
                              discrete: probability of a uniform random choice */
   uint32_t max_attempts;  /* with only_successful, give up after this many
                              episodes (0 = 100 * episodes) */
+  /* ---- version 1.1: read only when struct_size covers it (a caller built
+     against 1.0 passes the shorter size and gets random_prob = 0) ---- */
+  float random_prob;      /* epsilon in [0, 1]: probability per step of
+                             taking a uniform random action instead of the
+                             (noisy) policy action (box: uniform in
+                             [low, high] per coordinate, so the box must be
+                             bounded; discrete: uniform choice); at 1 the
+                             policy is never called and may be NULL even if
+                             the env has no scripted expert */
 } lfd_record_options;
-#define LFD_RECORD_OPTIONS_INIT {sizeof(lfd_record_options), 10, 0, 0, 0, 0.0f, 0}
+#define LFD_RECORD_OPTIONS_INIT {sizeof(lfd_record_options), 10, 0, 0, 0, 0.0f, 0, 0.0f}
 
 /** Rolls out `policy` (or, if NULL, the env's scripted expert) with noise,
  *  appending the episodes to `ds`. The dataset must match the env's spaces;
  *  its fields are set from the env's if it has none. On error or
  *  cancellation the episodes recorded so far stay in ds.
- *  Errors: LFD_E_INVALID_HANDLE, LFD_E_DIMENSION, LFD_E_UNSUPPORTED (no
- *  expert), LFD_E_STATE (ds has an open episode), LFD_E_CALLBACK,
+ *  Errors: LFD_E_INVALID_HANDLE, LFD_E_DIMENSION, LFD_E_INVALID_ARGUMENT
+ *  (noise or random_prob out of range), LFD_E_UNSUPPORTED (no policy, no
+ *  expert and random_prob < 1), LFD_E_STATE (ds has an open episode), LFD_E_CALLBACK,
  *  LFD_E_CANCELLED, LFD_E_NOT_FOUND (only_successful and too few successes). */
 LFD_API lfd_status lfd_record(lfd_env* env, const lfd_policy* policy,
                               const lfd_record_options* options,

@@ -1,4 +1,6 @@
 // lfd_evaluate and lfd_record.
+#include <cstddef>
+
 #include "capi/objects.h"
 #include "eval/evaluate.h"
 
@@ -40,7 +42,9 @@ LFD_API lfd_status lfd_record(lfd_env* env, const lfd_policy* policy,
     auto e = lookup<EnvObject>(env, Kind::kEnv, Access::kExclusive, "env");
     Handle<PolicyObject> p;
     if (policy) p = lookup<PolicyObject>(policy, Kind::kPolicy, Access::kShared, "policy");
-    require_struct(options, options ? options->struct_size : 0, sizeof(lfd_record_options),
+    // Version 1.0 callers pass the struct without random_prob (and get 0).
+    constexpr size_t kRecordOptionsV1Size = offsetof(lfd_record_options, random_prob);
+    require_struct(options, options ? options->struct_size : 0, kRecordOptionsV1Size,
                    "options");
     auto d = lookup<Dataset>(ds, Kind::kDataset, Access::kExclusive, "ds");
     RecordOptions o;
@@ -50,6 +54,8 @@ LFD_API lfd_status lfd_record(lfd_env* env, const lfd_policy* policy,
     o.only_successful = options->only_successful != 0;
     o.noise = options->noise;
     o.max_attempts = options->max_attempts;
+    if (options->struct_size >= offsetof(lfd_record_options, random_prob) + sizeof(float))
+      o.random_prob = options->random_prob;
     ProgressReporter progress(cb, user, "record", o.episodes);
     record(*e->env, policy ? p->policy.get() : nullptr, o, *d, &progress);
   });

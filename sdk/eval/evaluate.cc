@@ -1,5 +1,6 @@
 #include "eval/evaluate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -68,7 +69,7 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
          ds.action_space().describe().c_str(), es.name.c_str(), es.act_space.describe().c_str());
   if (policy) {
     check_compatible(*policy, env);
-  } else if (!es.has_expert) {
+  } else if (!es.has_expert && opt.random_prob < 1.0f) {
     fail(LFD_E_UNSUPPORTED, "env '%s' has no scripted expert; pass a policy", es.name.c_str());
   }
   if (!(opt.noise >= 0.0f) || !std::isfinite(opt.noise))
@@ -77,6 +78,14 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
   if (es.act_space.is_discrete() && opt.noise > 1.0f)
     fail(LFD_E_INVALID_ARGUMENT, "noise is %g; for discrete actions it is a probability in [0, 1]",
          static_cast<double>(opt.noise));
+  if (!(opt.random_prob >= 0.0f && opt.random_prob <= 1.0f))
+    fail(LFD_E_INVALID_ARGUMENT, "random_prob is %g; expected a probability in [0, 1]",
+         static_cast<double>(opt.random_prob));
+  if (opt.random_prob > 0.0f && !es.act_space.is_discrete() && !es.act_space.bounded())
+    fail(LFD_E_INVALID_ARGUMENT,
+         "random_prob is %g but env '%s' has an unbounded box; uniform random actions need "
+         "finite bounds",
+         static_cast<double>(opt.random_prob), es.name.c_str());
   if (opt.quality_level < -1 || opt.quality_level > 1000)
     fail(LFD_E_INVALID_ARGUMENT, "quality_level is %d; expected -1..1000", opt.quality_level);
   if (opt.episodes == 0) return;
@@ -89,7 +98,9 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
   const std::string source =
       strformat("%s noise=%g seed=%llu", policy ? ("policy:" + policy->snapshot().algorithm).c_str()
                                                 : "expert",
-                static_cast<double>(opt.noise), static_cast<unsigned long long>(opt.seed));
+                static_cast<double>(opt.noise), static_cast<unsigned long long>(opt.seed)) +
+      (opt.random_prob > 0.0f ? strformat(" random_prob=%g", static_cast<double>(opt.random_prob))
+                              : std::string());
   const ActionSpace& as = es.act_space;
   std::vector<float> sigma(as.dim, opt.noise);
   if (!as.is_discrete() && as.bounded())
@@ -109,13 +120,19 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
     ++attempt;
     uint64_t mix = episode_seed ^ 0x6C6664726563ull;  // noise stream differs from the env's
     Rng rng(splitmix64(mix));
+    uint64_t mix_eps = episode_seed ^ 0x6C6664657073ull;  // and the epsilon stream from both
+    Rng eps_rng(splitmix64(mix_eps));
     env.reset(episode_seed, obs.data());
     ds.begin_episode(opt.quality_level);
     ds.set_open_episode_source(source);
     uint32_t flags = 0, t = 0;
     try {
       while (t < limit) {
-        if (policy)
+        // At random_prob = 1 every action is replaced: neither the policy nor
+        // the expert is asked (the env may have neither).
+        if (opt.random_prob >= 1.0f)
+          std::fill(act.begin(), act.end(), 0.0f);
+        else if (policy)
           policy->act(obs.data(), act.data());
         else
           env.expert_act(obs.data(), act.data());
@@ -126,6 +143,15 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
           for (uint32_t i = 0; i < as.dim; ++i)
             act[i] += static_cast<float>(sigma[i] * rng.normal());
           as.clip(act.data());
+        }
+        if (opt.random_prob > 0.0f && eps_rng.uniform() < opt.random_prob) {
+          if (as.is_discrete()) {
+            act[0] = static_cast<float>(eps_rng.uniform_int(as.n));
+          } else {
+            for (uint32_t i = 0; i < as.dim; ++i)
+              act[i] = static_cast<float>(eps_rng.uniform(as.low[i], as.high[i]));
+            as.clip(act.data());  // uniform() may round up to high exactly; keep it inside
+          }
         }
         prev.swap(obs);
         const StepResult r = env.step(act.data(), obs.data());

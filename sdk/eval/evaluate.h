@@ -34,12 +34,18 @@ struct RecordOptions {
   bool only_successful = false;
   float noise = 0.0f;
   uint32_t max_attempts = 0;  // 0 = 100 * episodes
+  float random_prob = 0.0f;   // epsilon: per step, a uniform random action instead
 };
 
 // Appends episodes of `policy` (nullptr: the env's expert) with action noise
 // to `ds`: box actions get N(0, (noise * (high - low) / 2)^2) per coordinate
 // (noise itself as the std when unbounded), then are clipped; discrete
-// actions are replaced by a uniform choice with probability `noise`.
+// actions are replaced by a uniform choice with probability `noise`. Then,
+// with probability `random_prob` per step, the whole action is replaced by a
+// uniform random one (box: uniform in [low, high]; discrete: uniform choice),
+// drawn from its own stream so that random_prob = 0 leaves the noise as before.
+// At random_prob = 1 the policy is never called, and an env without a
+// scripted expert needs no policy.
 void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& ds,
             ProgressReporter* progress = nullptr);
 
