@@ -95,6 +95,15 @@ void Env::get_state(double* state) {
   do_get_state(state);
 }
 
+void Env::continue_episode_at(uint32_t t) {
+  if (!active_)
+    fail(LFD_E_STATE, "env '%s' has no active episode to continue", spec_.name.c_str());
+  if (spec_.horizon > 0 && t >= spec_.horizon)
+    fail(LFD_E_INVALID_ARGUMENT, "env '%s': an episode cannot continue at step %u of a %u-step "
+         "horizon", spec_.name.c_str(), t, spec_.horizon);
+  t_ = t;
+}
+
 void Env::set_state(const double* state, float* obs) {
   if (spec_.state_dim == 0)
     fail(LFD_E_UNSUPPORTED, "env '%s' does not support get_state/set_state",

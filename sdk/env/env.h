@@ -48,6 +48,12 @@ class Env {
   void set_state(const double* state, float* obs);
 
   uint32_t steps_in_episode() const { return t_; }
+  // Sets how many steps the current episode has run, so the horizon counts
+  // from there: for a caller that restored an episode's state with set_state
+  // (which restarts the count unless the task's state holds it) and knows how
+  // far in it was. LFD_E_STATE without an active episode,
+  // LFD_E_INVALID_ARGUMENT when t is not below the horizon.
+  void continue_episode_at(uint32_t t);
   bool episode_active() const { return active_; }
 
  protected:

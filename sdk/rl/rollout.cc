@@ -67,9 +67,13 @@ void Collector::collect(VecEnv& vec, const ActorCritic& ac, uint64_t k, Rng& rng
 
   vec.reset(rollout_seed(opt_.seed, k), raw_obs_.data());
   if (has_state_ && state_dim_ > 0) {
-    for (uint32_t i = 0; i < n; ++i)
-      vec.env(i).set_state(env_state_.data() + static_cast<size_t>(i) * state_dim_,
-                           raw_obs_.data() + static_cast<size_t>(i) * od);
+    for (uint32_t i = 0; i < n; ++i) {
+      Env& e = vec.env(i);
+      e.set_state(env_state_.data() + static_cast<size_t>(i) * state_dim_,
+                  raw_obs_.data() + static_cast<size_t>(i) * od);
+      // The horizon counts from where the episode was, not from set_state.
+      e.continue_episode_at(static_cast<uint32_t>(episode_length_[i]));
+    }
   } else {
     std::fill(running_return_.begin(), running_return_.end(), 0.0);
     std::fill(episode_return_.begin(), episode_return_.end(), 0.0);

@@ -14,8 +14,9 @@
 // bit): rollout k starts by resetting the vector env with seed
 // rollout_seed(seed, k) (auto-resets inside it use that seed's episode
 // seeds). When the env has a state (state_dim > 0), every env's state at the
-// end of rollout k - 1 is then restored with set_state, so episodes continue
-// across rollouts; without one, every rollout starts fresh episodes (the
+// end of rollout k - 1 is then restored with set_state and its step count
+// with Env::continue_episode_at, so episodes continue across rollouts and
+// still end at the horizon; without one, every rollout starts fresh episodes (the
 // previous rollout's last steps are bootstrapped like a truncation). Both
 // the states and the running returns are part of save()/load().
 #ifndef LFD_SDK_RL_ROLLOUT_H_

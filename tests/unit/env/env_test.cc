@@ -88,6 +88,19 @@ TEST(EnvTest, StepAfterEndIsStateError) {
   EXPECT_NO_THROW(env.step(act, obs));
 }
 
+TEST(EnvTest, ContinueEpisodeAtMovesTheHorizonCount) {
+  EnvSpec spec = ToyEnv::box_spec();
+  spec.horizon = 4;
+  ToyEnv env(spec);
+  float act[2] = {0, 0}, obs[2];
+  EXPECT_LFD_ERROR(env.continue_episode_at(1), LFD_E_STATE, "no active episode");
+  env.reset(1, obs);
+  EXPECT_LFD_ERROR(env.continue_episode_at(4), LFD_E_INVALID_ARGUMENT, "step 4 of a 4-step");
+  EXPECT_EQ(env.steps_in_episode(), 0u);
+  env.continue_episode_at(3);
+  EXPECT_EQ(env.step(act, obs).end_flags, LFD_END_TRUNCATED);
+}
+
 TEST(EnvTest, ResetWritesObservationAndCounts) {
   ToyEnv env(ToyEnv::box_spec());
   float act[2] = {0, 0}, obs[2];

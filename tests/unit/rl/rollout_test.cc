@@ -107,6 +107,70 @@ TEST(RolloutTest, RawRewardsWithoutScalingAndEpisodesContinueAcrossRollouts) {
   EXPECT_EQ(eps.lengths[0], 200u);
 }
 
+// Like Counter, with a state (its position) that does not hold the step
+// count, as adapter envs' states do not.
+class StatefulCounter : public Env {
+ public:
+  StatefulCounter() : Env(make_spec()) {}
+  static EnvSpec make_spec() {
+    EnvSpec s = Counter::make_spec();
+    s.name = "test:stateful_counter";
+    s.state_dim = 1;
+    return s;
+  }
+
+ protected:
+  void do_reset(uint64_t, float* obs) override {
+    x_ = 0;
+    obs[0] = 0;
+  }
+  StepResult do_step(const float*, float* obs) override {
+    obs[0] = static_cast<float>(++x_) / 10.0f;
+    return StepResult{1.0f, 0};
+  }
+  void do_get_state(double* state) override { state[0] = x_; }
+  void do_set_state(const double* state, float* obs) override {
+    x_ = static_cast<int>(state[0]);
+    obs[0] = static_cast<float>(x_) / 10.0f;
+  }
+
+ private:
+  int x_ = 0;
+};
+
+// Rollouts of 3 steps on a 5-step horizon: the episodes continue across
+// rollouts (set_state) and still end at exactly 5 steps. (Before
+// continue_episode_at, set_state restarted the horizon count every rollout
+// and such episodes never ended.)
+TEST(RolloutTest, EpisodesContinuedAcrossRolloutsStillEndAtTheHorizon) {
+  std::vector<std::unique_ptr<Env>> envs;
+  envs.push_back(std::make_unique<StatefulCounter>());
+  VecEnv vec(std::move(envs), 1);
+  ActorCriticSpec s;
+  s.obs_dim = 1;
+  s.act_space = ActionSpace::box(1, {-1}, {1});
+  s.hidden = {4};
+  Rng init(3);
+  ActorCritic ac(s, init);
+  CollectorOptions o = opts(3);
+  o.normalize_reward = false;
+  Collector c(o, 1, 1, 1);
+  Rng rng(1);
+  RolloutBuffer buf;
+  RolloutEpisodes eps;  // over all rollouts (collect reports one rollout's)
+  for (uint64_t k = 0; k < 10; ++k) {
+    RolloutEpisodes one;
+    c.collect(vec, ac, k, rng, &buf, &one);
+    eps.lengths.insert(eps.lengths.end(), one.lengths.begin(), one.lengths.end());
+    eps.returns.insert(eps.returns.end(), one.returns.begin(), one.returns.end());
+  }
+  ASSERT_EQ(eps.lengths.size(), 6u);  // 30 steps = 6 episodes of 5
+  for (size_t e = 0; e < eps.lengths.size(); ++e) {
+    EXPECT_EQ(eps.lengths[e], 5u) << e;
+    EXPECT_EQ(eps.returns[e], 5.0) << e;
+  }
+}
+
 TEST(RolloutTest, RewardScalingDividesByTheRunningReturnStd) {
   auto va = make_vec("builtin:pendulum", 2, 1);
   auto vb = make_vec("builtin:pendulum", 2, 1);
