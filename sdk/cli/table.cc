@@ -48,12 +48,17 @@ std::string Table::render(const std::string& indent) const {
 }
 
 std::string format(const char* fmt, ...) {
-  char buf[512];
+  // Any length (an SVG point list runs to many kilobytes).
   va_list args;
   va_start(args, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_list again;
+  va_copy(again, args);
+  const int n = std::vsnprintf(nullptr, 0, fmt, args);
   va_end(args);
-  return buf;
+  std::string out(n > 0 ? static_cast<size_t>(n) : 0, '\0');
+  if (n > 0) std::vsnprintf(&out[0], out.size() + 1, fmt, again);
+  va_end(again);
+  return out;
 }
 
 std::string mean_std(double mean, double std_dev) {

@@ -26,6 +26,7 @@
 #define LFD_SDK_LEARNERS_CURVE_H_
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -38,6 +39,8 @@
 #include "env/env.h"
 
 namespace lfd {
+
+struct EvalResult;  // eval/evaluate.h
 
 struct CurveOptions {
   std::string file;
@@ -90,6 +93,10 @@ class CurveRecorder {
 
  private:
   // Implementation-defined (owned by curve.cc).
+  double wall_seconds() const;
+  // False when the training env cannot be re-made (host env).
+  bool evaluate_now(const Env& env, const std::function<PolicySnapshot()>& policy,
+                    EvalResult* out);
   CurveOptions opt_;
   std::vector<std::string> columns_;
   uint64_t next_eval_ = 0;
@@ -99,6 +106,7 @@ class CurveRecorder {
   bool header_written_ = false;
   bool truncate_pending_ = false;    // set by load()
   uint64_t truncate_after_ = 0;      // keep rows with steps <= this
+  uint64_t last_steps_ = 0;          // steps of the last row written
   std::string eval_env_name_;
   std::shared_ptr<Env> eval_env_;    // made lazily from the training env's name
   bool eval_env_failed_ = false;

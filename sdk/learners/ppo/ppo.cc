@@ -11,6 +11,10 @@ namespace {
 
 const char* kOwner = "learner 'ppo'";
 
+// The curve's learner columns, in this order (docs/learners/ppo.md).
+const std::vector<std::string> kCurveColumns = {
+    "policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction", "kl_ref", "lr"};
+
 std::vector<float> to_floats(const nn::Vector& v) {
   return std::vector<float>(v.data(), v.data() + v.size());
 }
@@ -52,6 +56,7 @@ PpoLearner::PpoLearner(const Config& cfg) {
   col_.reward_clip = r.get_double("reward_clip", 10.0, 1e-3, 1e6);
   total_steps_ = static_cast<uint64_t>(r.get_int("steps", 1000000, 1, int64_t{1} << 50));
   seed_ = static_cast<uint64_t>(r.get_int("seed", 0, 0, INT64_MAX));
+  curve_opt_ = read_curve_options(r);
   r.finish();
   if (num_threads_ > num_envs_)
     fail(LFD_E_CONFIG, "%s: 'num_threads' (%u) must not exceed 'num_envs' (%u)", kOwner,
@@ -62,6 +67,7 @@ PpoLearner::PpoLearner(const Config& cfg) {
   col_.seed = seed_;
   ppo_.lr = lr_;
   rng_.seed_with(seed_ ^ 0x5bd1e9955bd1e995ull);
+  curve_ = CurveRecorder(curve_opt_, kCurveColumns);
 }
 
 void PpoLearner::set_env(Env* env) {
@@ -132,6 +138,7 @@ TrainReport PpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress
   prepare();
   bind_envs();
   started_ = true;
+  curve_.resume_clock();
 
   // A failed rollout or update changes nothing.
   const rl::Collector col_before = collector_;
@@ -139,26 +146,42 @@ TrainReport PpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress
   const rl::ActorCritic ac_before = ac_;
   const rl::PpoUpdater upd_before = updater_;
   rl::RolloutEpisodes eps;
+  float lr = lr_;
   try {
     collector_.collect(*vec_, ac_, iteration_, rng_, &buf_, &eps);
     buf_.compute_advantages(gamma_, lambda_);
     const double frac = static_cast<double>(steps_) / static_cast<double>(total_steps_);
-    const float lr = lr_linear_ ? static_cast<float>(lr_ * std::max(0.0, 1.0 - frac)) : lr_;
+    lr = lr_linear_ ? static_cast<float>(lr_ * std::max(0.0, 1.0 - frac)) : lr_;
     last_stats_ = updater_.update(ac_, buf_, lr, rng_);
   } catch (...) {
     collector_ = col_before;
     rng_ = rng_before;
     ac_ = ac_before;
     updater_ = upd_before;
+    curve_.pause_clock();
     throw;
   }
   steps_ += buf_.size();
   ++iteration_;
+  CurveRow row;
+  row.steps = steps_;
   if (!eps.returns.empty()) {
     double sum = 0;
     for (double r : eps.returns) sum += r;
     last_return_ = sum / static_cast<double>(eps.returns.size());
+    row.train_return = last_return_;
+    row.train_success =
+        static_cast<double>(eps.successes) / static_cast<double>(eps.returns.size());
   }
+  row.values = {last_stats_.policy_loss, last_stats_.value_loss, last_stats_.entropy,
+                last_stats_.approx_kl,   last_stats_.clip_fraction, last_stats_.kl_ref, lr};
+  try {
+    curve_.record(*env_, row, [this] { return export_policy(); });
+  } catch (...) {
+    curve_.pause_clock();
+    throw;
+  }
+  curve_.pause_clock();
   TrainReport report;
   report.iteration = iteration_;
   report.steps = steps_;
@@ -204,6 +227,8 @@ LearnerState PpoLearner::save_state() const {
   std::memcpy(&bits, &last_return_, sizeof bits);
   st.u64s["last_return"] = {bits};
   collector_.save(&st, "collector.");
+  // Only with a curve: its wall time would make otherwise equal checkpoints differ.
+  if (curve_.enabled()) curve_.save(&st, "curve.");
   return st;
 }
 
@@ -255,6 +280,8 @@ void PpoLearner::load_state(const LearnerState& st) {
   std::array<uint64_t, 6> rs;
   std::copy(r.begin(), r.end(), rs.begin());
   const auto& lr = u64("last_return", 1);
+  CurveRecorder curve(curve_opt_, kCurveColumns);
+  if (curve.enabled()) curve.load(st, "curve.");
 
   // Everything checked: commit.
   obs_dim_ = static_cast<uint32_t>(sp[0]);
@@ -269,6 +296,7 @@ void PpoLearner::load_state(const LearnerState& st) {
   steps_ = c[0];
   iteration_ = c[1];
   std::memcpy(&last_return_, &lr[0], sizeof last_return_);
+  curve_ = std::move(curve);
   prepared_ = true;
   started_ = iteration_ > 0;
   vec_.reset();

@@ -11,6 +11,7 @@
 
 #include "core/rng.h"
 #include "env/vec_env.h"
+#include "learners/curve.h"
 #include "learners/learner.h"
 #include "rl/actor_critic.h"
 #include "rl/env_view.h"
@@ -54,6 +55,7 @@ class PpoLearner : public Learner {
   rl::CollectorOptions col_;
   uint64_t total_steps_ = 1000000;
   uint64_t seed_ = 0;
+  CurveOptions curve_opt_;
 
   // State.
   bool prepared_ = false;
@@ -66,6 +68,7 @@ class PpoLearner : public Learner {
   uint64_t steps_ = 0, iteration_ = 0;
   rl::PpoStats last_stats_;
   double last_return_ = NAN;
+  CurveRecorder curve_;
 
   // Envs: env 0 is a view of the host's env; the others are made from its spec.
   std::unique_ptr<VecEnv> vec_;
