@@ -4,6 +4,7 @@
 #include "learners/bc/bc.h"
 #include "learners/learner.h"
 #include "learners/ppo/ppo.h"
+#include "learners/trpo/trpo.h"
 
 namespace lfd {
 
@@ -13,6 +14,8 @@ const std::vector<LearnerInfo>& learner_registry() {
        [](const Config& c) { return std::unique_ptr<Learner>(new BcLearner(c)); }},
       {"ppo", "proximal policy optimization (online; Gaussian or categorical policy)",
        [](const Config& c) { return std::unique_ptr<Learner>(new PpoLearner(c)); }},
+      {"trpo", "trust region policy optimization (online; natural gradient under a KL bound)",
+       [](const Config& c) { return std::unique_ptr<Learner>(new TrpoLearner(c)); }},
   };
   return registry;
 }
