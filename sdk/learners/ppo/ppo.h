@@ -13,6 +13,7 @@
 #include "env/vec_env.h"
 #include "learners/curve.h"
 #include "learners/learner.h"
+#include "learners/online.h"
 #include "rl/actor_critic.h"
 #include "rl/env_view.h"
 #include "rl/ppo.h"
@@ -29,8 +30,8 @@ class PpoLearner : public Learner {
   void set_env(Env* env) override;
   TrainReport iterate(uint64_t budget_left, ProgressReporter& progress) override;
   uint64_t steps_done() const override { return steps_; }
-  bool finished() const override { return steps_ >= total_steps_; }
-  uint64_t default_budget() const override { return total_steps_; }
+  bool finished() const override { return steps_ >= set_.total_steps; }
+  uint64_t default_budget() const override { return set_.total_steps; }
   bool trained() const override { return iteration_ > 0; }
   PolicySnapshot export_policy() const override;
   LearnerState save_state() const override;
@@ -38,29 +39,21 @@ class PpoLearner : public Learner {
 
   const rl::PpoStats& last_stats() const { return last_stats_; }
   uint64_t iterations() const { return iteration_; }
-  uint32_t steps_per_iteration() const { return num_envs_ * ppo_steps_; }
+  uint32_t steps_per_iteration() const { return set_.num_envs * set_.collector.steps; }
 
  private:
   void prepare();   // builds model, optimizer, collector from env_ (once)
-  void bind_envs();  // builds / re-targets the vector env
 
   // Config.
   Config resolved_;
-  uint32_t num_envs_ = 1, num_threads_ = 1, ppo_steps_ = 2048;
+  OnlineSettings set_;
   rl::PpoOptions ppo_;
   float lr_ = 3e-4f;
   bool lr_linear_ = true;
-  float gamma_ = 0.99f, lambda_ = 0.95f;
-  rl::ActorCriticSpec net_;
-  rl::CollectorOptions col_;
-  uint64_t total_steps_ = 1000000;
-  uint64_t seed_ = 0;
-  CurveOptions curve_opt_;
 
   // State.
   bool prepared_ = false;
-  uint32_t obs_dim_ = 0, state_dim_ = 0;
-  ActionSpace act_space_;
+  EnvShape shape_;
   rl::ActorCritic ac_;
   rl::PpoUpdater updater_;
   rl::Collector collector_;
@@ -70,10 +63,7 @@ class PpoLearner : public Learner {
   double last_return_ = NAN;
   CurveRecorder curve_;
 
-  // Envs: env 0 is a view of the host's env; the others are made from its spec.
-  std::unique_ptr<VecEnv> vec_;
-  rl::EnvView* view_ = nullptr;  // owned by vec_
-  std::string vec_name_;          // the env name the copies were made from
+  OnlineEnvs envs_;
   rl::RolloutBuffer buf_;
 };
 

@@ -16,6 +16,7 @@
 #include "env/vec_env.h"
 #include "learners/curve.h"
 #include "learners/learner.h"
+#include "learners/online.h"
 #include "nn/adam.h"
 #include "rl/actor_critic.h"
 #include "rl/critic_fit.h"
@@ -41,8 +42,8 @@ class TrpoLearner : public Learner {
   void set_env(Env* env) override;
   TrainReport iterate(uint64_t budget_left, ProgressReporter& progress) override;
   uint64_t steps_done() const override { return steps_; }
-  bool finished() const override { return steps_ >= total_steps_; }
-  uint64_t default_budget() const override { return total_steps_; }
+  bool finished() const override { return steps_ >= set_.total_steps; }
+  uint64_t default_budget() const override { return set_.total_steps; }
   bool trained() const override { return iteration_ > 0; }
   PolicySnapshot export_policy() const override;
   LearnerState save_state() const override;
@@ -50,7 +51,7 @@ class TrpoLearner : public Learner {
 
   const TrpoIterationStats& last_stats() const { return last_stats_; }
   uint64_t iterations() const { return iteration_; }
-  uint32_t steps_per_iteration() const { return num_envs_ * rollout_steps_; }
+  uint32_t steps_per_iteration() const { return set_.num_envs * set_.collector.steps; }
   const rl::TrpoStepOptions& step_options() const { return step_; }
   // The model and the last rollout (normalized observations), e.g. for
   // tests that measure the KL of a step independently.
@@ -59,26 +60,18 @@ class TrpoLearner : public Learner {
 
  private:
   void prepare();    // builds model, critic optimizer, collector from env_ (once)
-  void bind_envs();  // builds / re-targets the vector env
   rl::PolicyRef policy_ref();
 
   // Config.
   Config resolved_;
-  uint32_t num_envs_ = 1, num_threads_ = 1, rollout_steps_ = 2048;
+  OnlineSettings set_;
   rl::TrpoStepOptions step_;
   rl::CriticFitOptions critic_;
-  float gamma_ = 0.99f, lambda_ = 0.95f;
   bool normalize_advantages_ = false;
-  rl::ActorCriticSpec net_;
-  rl::CollectorOptions col_;
-  uint64_t total_steps_ = 1000000;
-  uint64_t seed_ = 0;
-  CurveOptions curve_opt_;
 
   // State.
   bool prepared_ = false;
-  uint32_t obs_dim_ = 0, state_dim_ = 0;
-  ActionSpace act_space_;
+  EnvShape shape_;
   rl::ActorCritic ac_;
   nn::Adam critic_adam_;  // critic=adam only
   rl::Collector collector_;
@@ -88,10 +81,7 @@ class TrpoLearner : public Learner {
   double last_return_ = NAN;
   CurveRecorder curve_;
 
-  // Envs: env 0 is a view of the host's env; the others are made from its spec.
-  std::unique_ptr<VecEnv> vec_;
-  rl::EnvView* view_ = nullptr;  // owned by vec_
-  std::string vec_name_;          // the env name the copies were made from
+  OnlineEnvs envs_;
   rl::RolloutBuffer buf_;
 };
 

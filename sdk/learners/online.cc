@@ -1,0 +1,203 @@
+#include "learners/online.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "core/error.h"
+
+namespace lfd {
+
+OnlineSettings read_online_settings(ConfigReader& r, bool normalize_reward_default) {
+  OnlineSettings s;
+  s.num_envs = static_cast<uint32_t>(r.get_int("num_envs", 1, 1, 4096));
+  s.num_threads = static_cast<uint32_t>(r.get_int("num_threads", 1, 1, 256));
+  s.collector.steps = static_cast<uint32_t>(r.get_int("steps_per_rollout", 2048, 1, 1 << 20));
+  s.gamma = static_cast<float>(r.get_double("gamma", 0.99, 0.0, 1.0));
+  s.lambda = static_cast<float>(r.get_double("lambda", 0.95, 0.0, 1.0));
+  s.net.hidden.clear();
+  for (int64_t h : r.get_int_list("hidden", {64, 64}, 1, 8192))
+    s.net.hidden.push_back(static_cast<uint32_t>(h));
+  s.net.activation =
+      r.get_choice("activation", "tanh", {"tanh", "relu"}) == "tanh" ? Activation::kTanh
+                                                                       : Activation::kRelu;
+  s.net.log_std_init = static_cast<float>(r.get_double("log_std_init", 0.0, -20.0, 2.0));
+  s.net.ortho_init = r.get_bool("ortho_init", true);
+  s.collector.normalize_obs = r.get_bool("normalize_obs", true);
+  s.collector.normalize_reward = r.get_bool("normalize_reward", normalize_reward_default);
+  s.collector.obs_clip = r.get_double("obs_clip", 10.0, 1e-3, 1e6);
+  s.collector.reward_clip = r.get_double("reward_clip", 10.0, 1e-3, 1e6);
+  s.total_steps = static_cast<uint64_t>(r.get_int("steps", 1000000, 1, int64_t{1} << 50));
+  s.seed = static_cast<uint64_t>(r.get_int("seed", 0, 0, INT64_MAX));
+  s.curve = read_curve_options(r);
+  s.collector.gamma = s.gamma;
+  s.collector.seed = s.seed;
+  return s;
+}
+
+void check_online_settings(const OnlineSettings& s, const char* owner) {
+  if (s.num_threads > s.num_envs)
+    fail(LFD_E_CONFIG, "%s: 'num_threads' (%u) must not exceed 'num_envs' (%u)", owner,
+         s.num_threads, s.num_envs);
+}
+
+EnvShape EnvShape::of(const EnvSpec& spec) {
+  EnvShape s;
+  s.obs_dim = spec.obs_dim;
+  s.state_dim = spec.state_dim;
+  s.act_space = spec.act_space;
+  return s;
+}
+
+bool EnvShape::fits(const EnvSpec& spec) const {
+  return spec.obs_dim == obs_dim && spec.act_space.compatible(act_space) &&
+         spec.state_dim == state_dim;
+}
+
+void check_env_fits(const Env* env, bool prepared, const EnvShape& shape, const char* owner) {
+  if (env == nullptr || !prepared) return;
+  const EnvSpec& s = env->spec();
+  if (!shape.fits(s))
+    fail(LFD_E_DIMENSION, "%s was trained on %u observation values and %s actions (state_dim "
+         "%u); env '%s' has %u, %s, %u", owner, shape.obs_dim, shape.act_space.describe().c_str(),
+         shape.state_dim, s.name.c_str(), s.obs_dim, s.act_space.describe().c_str(), s.state_dim);
+}
+
+VecEnv& OnlineEnvs::bind(Env* env, uint32_t num_envs, uint32_t num_threads, const EnvShape& shape,
+                         const char* owner) {
+  // Copies are made from the env's name: a differently named env (other
+  // options) needs new copies.
+  if (vec_ && name_ == env->spec().name) {
+    view_->set_target(env);
+    return *vec_;
+  }
+  vec_.reset();
+  view_ = nullptr;
+  std::vector<std::unique_ptr<Env>> envs;
+  auto view = std::make_unique<rl::EnvView>(env);
+  rl::EnvView* v = view.get();
+  envs.push_back(std::move(view));
+  const std::string name = env->spec().name;
+  for (uint32_t i = 1; i < num_envs; ++i) {
+    std::unique_ptr<Env> e;
+    try {
+      e = make_env(name, Config());
+    } catch (const Error& err) {
+      fail(LFD_E_CONFIG, "%s: 'num_envs' = %u needs copies of the env, made from its name '%s', "
+           "which failed (%s); a host (callback) env supports only num_envs=1", owner, num_envs,
+           name.c_str(), err.what());
+    }
+    if (!shape.fits(e->spec()))
+      fail(LFD_E_CONFIG, "%s: env made from '%s' differs from the given env; a host (callback) "
+           "env supports only num_envs=1", owner, name.c_str());
+    envs.push_back(std::move(e));
+  }
+  vec_ = std::make_unique<VecEnv>(std::move(envs), num_threads);
+  view_ = v;
+  name_ = name;
+  return *vec_;
+}
+
+void OnlineEnvs::set_target(Env* env) {
+  if (view_) view_->set_target(env);
+}
+
+void OnlineEnvs::drop() {
+  vec_.reset();
+  view_ = nullptr;
+  name_.clear();
+}
+
+const std::vector<uint64_t>& state_u64s(const LearnerState& st, const std::string& key, size_t n,
+                                        const std::string& algorithm) {
+  auto it = st.u64s.find(key);
+  if (it == st.u64s.end() || (n != SIZE_MAX && it->second.size() != n))
+    fail(LFD_E_FORMAT, "%s checkpoint lacks '%s' or it has the wrong size", algorithm.c_str(),
+         key.c_str());
+  return it->second;
+}
+
+const std::vector<float>& state_floats(const LearnerState& st, const std::string& key,
+                                       const std::string& algorithm) {
+  auto it = st.floats.find(key);
+  if (it == st.floats.end())
+    fail(LFD_E_FORMAT, "%s checkpoint lacks '%s'", algorithm.c_str(), key.c_str());
+  return it->second;
+}
+
+void save_model(const rl::ActorCritic& ac, const EnvShape& shape, LearnerState* st) {
+  st->networks.push_back(ac.pi().to_data("pi"));
+  st->networks.push_back(ac.vf().to_data("vf"));
+  st->floats["log_std"].assign(ac.log_std().data(), ac.log_std().data() + ac.log_std().size());
+  st->floats["act_low"] = shape.act_space.low;
+  st->floats["act_high"] = shape.act_space.high;
+  st->u64s["space"] = {shape.obs_dim, shape.act_space.kind, shape.act_space.dim,
+                       shape.act_space.n, shape.state_dim};
+}
+
+rl::ActorCritic load_model(const LearnerState& st, const rl::ActorCriticSpec& net,
+                           const std::string& algorithm, EnvShape* shape) {
+  const auto& sp = state_u64s(st, "space", 5, algorithm);
+  ActionSpace as;
+  as.kind = static_cast<uint32_t>(sp[1]);
+  as.dim = static_cast<uint32_t>(sp[2]);
+  as.n = static_cast<uint32_t>(sp[3]);
+  as.low = state_floats(st, "act_low", algorithm);
+  as.high = state_floats(st, "act_high", algorithm);
+  if ((as.kind != LFD_SPACE_BOX && as.kind != LFD_SPACE_DISCRETE) ||
+      (!as.low.empty() && as.low.size() != as.dim) || as.low.size() != as.high.size())
+    fail(LFD_E_FORMAT, "%s checkpoint has an invalid action space", algorithm.c_str());
+  if (st.networks.size() != 2 || st.networks[0].name != "pi" || st.networks[1].name != "vf")
+    fail(LFD_E_FORMAT, "%s checkpoint must hold the networks 'pi' and 'vf'", algorithm.c_str());
+  const uint32_t obs_dim = static_cast<uint32_t>(sp[0]);
+  rl::ActorCritic ac(obs_dim, as, st.networks[0], st.networks[1],
+                     state_floats(st, "log_std", algorithm));
+  rl::ActorCriticSpec n = net;
+  n.obs_dim = obs_dim;
+  n.act_space = as;
+  Rng r(0);
+  if (ac.num_params() != rl::ActorCritic(n, r).num_params())
+    fail(LFD_E_FORMAT, "%s checkpoint networks do not match the config's 'hidden'",
+         algorithm.c_str());
+  shape->obs_dim = obs_dim;
+  shape->act_space = as;
+  shape->state_dim = static_cast<uint32_t>(sp[4]);
+  return ac;
+}
+
+void save_rng(const Rng& rng, const std::string& key, LearnerState* st) {
+  const auto rs = rng.state();
+  st->u64s[key] = std::vector<uint64_t>(rs.begin(), rs.end());
+}
+
+std::array<uint64_t, 6> load_rng(const LearnerState& st, const std::string& key,
+                                 const std::string& algorithm) {
+  const auto& r = state_u64s(st, key, 6, algorithm);
+  std::array<uint64_t, 6> rs;
+  std::copy(r.begin(), r.end(), rs.begin());
+  return rs;
+}
+
+void save_double(double v, const std::string& key, LearnerState* st) {
+  uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  st->u64s[key] = {bits};
+}
+
+double load_double(const LearnerState& st, const std::string& key, const std::string& algorithm) {
+  const uint64_t bits = state_u64s(st, key, 1, algorithm)[0];
+  double v;
+  std::memcpy(&v, &bits, sizeof v);
+  return v;
+}
+
+void summarize_episodes(const rl::RolloutEpisodes& eps, double* last_return, CurveRow* row) {
+  if (eps.returns.empty()) return;
+  double sum = 0;
+  for (double r : eps.returns) sum += r;
+  const double n = static_cast<double>(eps.returns.size());
+  *last_return = sum / n;
+  row->train_return = *last_return;
+  row->train_success = static_cast<double>(eps.successes) / n;
+}
+
+}  // namespace lfd

@@ -1,0 +1,103 @@
+// What every actor-critic online learner (ppo, trpo and the methods built on
+// them) shares: the common config keys, the vector of env copies around the
+// host's env, the checkpoint entries of the model and its spaces, and the
+// summary of the episodes a rollout ended.
+#ifndef LFD_SDK_LEARNERS_ONLINE_H_
+#define LFD_SDK_LEARNERS_ONLINE_H_
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/rng.h"
+#include "core/space.h"
+#include "data/checkpoint.h"
+#include "env/vec_env.h"
+#include "learners/curve.h"
+#include "rl/actor_critic.h"
+#include "rl/env_view.h"
+#include "rl/rollout.h"
+
+namespace lfd {
+
+struct OnlineSettings {
+  uint32_t num_envs = 1, num_threads = 1;
+  rl::ActorCriticSpec net;          // obs_dim / act_space filled from the env later
+  rl::CollectorOptions collector;   // steps, gamma, seed filled from the keys below
+  float gamma = 0.99f, lambda = 0.95f;
+  uint64_t total_steps = 1000000;
+  uint64_t seed = 0;
+  CurveOptions curve;
+};
+
+// Reads num_envs, num_threads, steps_per_rollout, gamma, lambda, hidden,
+// activation, log_std_init, ortho_init, normalize_obs, normalize_reward
+// (default `normalize_reward_default`), obs_clip, reward_clip, steps, seed
+// and the curve keys (docs/learners/ppo.md lists them). Call after the
+// learner's own keys and before r.finish(); then check_online_settings.
+OnlineSettings read_online_settings(ConfigReader& r, bool normalize_reward_default);
+// LFD_E_CONFIG when num_threads > num_envs.
+void check_online_settings(const OnlineSettings& s, const char* owner);
+
+// The dimensions a learner was built for.
+struct EnvShape {
+  uint32_t obs_dim = 0, state_dim = 0;
+  ActionSpace act_space;
+  static EnvShape of(const EnvSpec& spec);
+  bool fits(const EnvSpec& spec) const;
+};
+
+// For set_env: LFD_E_DIMENSION naming both shapes when a prepared learner
+// is given an env of other dimensions (env may be null).
+void check_env_fits(const Env* env, bool prepared, const EnvShape& shape, const char* owner);
+
+// num_envs copies of the host's env: env 0 is a view of it (not owned), the
+// others are made with make_env from its name, so num_envs > 1 needs an env
+// made from a spec. Rebuilt only when the env's name changes.
+class OnlineEnvs {
+ public:
+  // LFD_E_CONFIG when a copy cannot be made or has other dimensions.
+  VecEnv& bind(Env* env, uint32_t num_envs, uint32_t num_threads, const EnvShape& shape,
+               const char* owner);
+  void set_target(Env* env);  // the view follows env (nullptr detaches)
+  void drop();                // forget the copies (after a checkpoint load)
+
+ private:
+  std::unique_ptr<VecEnv> vec_;
+  rl::EnvView* view_ = nullptr;  // owned by vec_
+  std::string name_;
+};
+
+// Checkpoint entries under the learner's state: networks "pi" and "vf",
+// floats "log_std", "act_low", "act_high", u64s "space".
+void save_model(const rl::ActorCritic& ac, const EnvShape& shape, LearnerState* st);
+// Rebuilds the model; LFD_E_FORMAT (naming `algorithm`) when entries are
+// missing or the networks do not fit `net`'s hidden layers.
+rl::ActorCritic load_model(const LearnerState& st, const rl::ActorCriticSpec& net,
+                           const std::string& algorithm, EnvShape* shape);
+
+// Typed lookups of a learner's checkpoint entries: LFD_E_FORMAT "<algorithm>
+// checkpoint lacks 'key'" when missing (or, with n != SIZE_MAX, of another size).
+const std::vector<uint64_t>& state_u64s(const LearnerState& st, const std::string& key, size_t n,
+                                        const std::string& algorithm);
+const std::vector<float>& state_floats(const LearnerState& st, const std::string& key,
+                                       const std::string& algorithm);
+
+// The RNG and a double (bit-exact) as u64 entries.
+void save_rng(const Rng& rng, const std::string& key, LearnerState* st);
+std::array<uint64_t, 6> load_rng(const LearnerState& st, const std::string& key,
+                                 const std::string& algorithm);
+void save_double(double v, const std::string& key, LearnerState* st);
+double load_double(const LearnerState& st, const std::string& key, const std::string& algorithm);
+
+// The episodes a rollout ended: their mean raw return into *last_return
+// (unchanged when none ended) and the curve row's train_return /
+// train_success (NaN when none).
+void summarize_episodes(const rl::RolloutEpisodes& eps, double* last_return, CurveRow* row);
+
+}  // namespace lfd
+
+#endif  // LFD_SDK_LEARNERS_ONLINE_H_
