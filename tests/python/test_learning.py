@@ -222,6 +222,18 @@ class RecordTest(unittest.TestCase):
                 lfd.record(env, episodes=1)
             self.assertEqual(ctx.exception.status_name, "LFD_E_UNSUPPORTED")
 
+    def test_random_prob_one_needs_no_expert_and_is_worse(self):
+        with lfd.Env("builtin:point_reach?reward=dense") as env:
+            good = lfd.record(env, episodes=10, seed=0)
+            rand = lfd.record(env, episodes=10, seed=0, random_prob=1.0)
+            self.assertLess(rand.levels()[0].mean_return, good.levels()[0].mean_return)
+            good.close()
+            rand.close()
+        with Reach1D().make_env() as env:  # no expert: fine at random_prob=1
+            ds = lfd.record(env, episodes=2, random_prob=1.0)
+            self.assertEqual(ds.info().episodes, 2)
+            ds.close()
+
     def test_record_a_policy_in_a_callback_env(self):
         env = Reach1D().make_env()
         demos = record_expert(env, episodes=10)

@@ -26,11 +26,14 @@ def evaluate(policy, env, episodes=10, seed=0, progress=None):
 
 
 def record(env, dataset=None, *, episodes=10, seed=0, quality_level=0, noise=0.0,
-           only_successful=False, max_attempts=0, policy=None, progress=None):
+           only_successful=False, max_attempts=0, policy=None, random_prob=0.0,
+           progress=None):
     """Rolls out the env's scripted expert (or `policy`) with noise and
     appends the episodes to `dataset` (a new Dataset matching env if None).
     Returns the dataset. noise: box, Gaussian std as a fraction of half the
-    action range; discrete, the probability of a random action."""
+    action range; discrete, the probability of a random action. random_prob:
+    the probability per step of a uniform random action instead (at 1 no
+    policy or expert is needed)."""
     if dataset is None:
         if env.discrete:
             dataset = Dataset.create_discrete(env.obs_dim, env.n_actions)
@@ -43,6 +46,7 @@ def record(env, dataset=None, *, episodes=10, seed=0, quality_level=0, noise=0.0
     options.only_successful = 1 if only_successful else 0
     options.noise = noise
     options.max_attempts = max_attempts
+    options.random_prob = random_prob
     adapter = ProgressAdapter(progress)
     status = N.lib.lfd_record(env._h, policy._h if policy is not None else None,
                               ctypes.byref(options), dataset._h, adapter.c_fn, None)
