@@ -200,4 +200,38 @@ void summarize_episodes(const rl::RolloutEpisodes& eps, double* last_return, Cur
   row->train_success = static_cast<double>(eps.successes) / n;
 }
 
+PolicySnapshot online_snapshot(const rl::ActorCritic& ac, const std::string& algorithm,
+                               const RunningNormalizer* obs_stats, const Config& resolved,
+                               uint64_t steps, double last_return) {
+  PolicySnapshot s = ac.snapshot(algorithm, obs_stats);
+  s.metadata["config"] = config_to_text(resolved);
+  s.metadata["sdk_version"] =
+      strformat("%d.%d.%d", LFD_VERSION_MAJOR, LFD_VERSION_MINOR, LFD_VERSION_PATCH);
+  s.metadata["train_steps"] = std::to_string(steps);
+  if (!std::isnan(last_return)) s.metadata["train_return"] = strformat("%.6g", last_return);
+  return s;
+}
+
+TrainReport finish_iteration(CurveRecorder& curve, const Env& env, const CurveRow& row,
+                             const std::function<PolicySnapshot()>& policy, uint64_t iteration,
+                             double loss, double last_return, bool finished,
+                             ProgressReporter& progress) {
+  try {
+    curve.record(env, row, policy);
+  } catch (...) {
+    curve.pause_clock();
+    throw;
+  }
+  curve.pause_clock();
+  TrainReport report;
+  report.iteration = iteration;
+  report.steps = row.steps;
+  report.loss = loss;
+  report.train_return = last_return;
+  report.finished = finished;
+  progress.report(row.steps, loss, last_return);
+  report.elapsed_seconds = progress.elapsed();
+  return report;
+}
+
 }  // namespace lfd

@@ -16,7 +16,9 @@
 #include "core/space.h"
 #include "data/checkpoint.h"
 #include "env/vec_env.h"
+#include "core/progress.h"
 #include "learners/curve.h"
+#include "learners/learner.h"
 #include "rl/actor_critic.h"
 #include "rl/env_view.h"
 #include "rl/rollout.h"
@@ -97,6 +99,21 @@ double load_double(const LearnerState& st, const std::string& key, const std::st
 // (unchanged when none ended) and the curve row's train_return /
 // train_success (NaN when none).
 void summarize_episodes(const rl::RolloutEpisodes& eps, double* last_return, CurveRow* row);
+
+// The snapshot an online learner exports: the deterministic policy on raw
+// observations (`obs_stats` as its normalizer when not null) with metadata
+// config, sdk_version, train_steps and train_return.
+PolicySnapshot online_snapshot(const rl::ActorCritic& ac, const std::string& algorithm,
+                               const RunningNormalizer* obs_stats, const Config& resolved,
+                               uint64_t steps, double last_return);
+
+// The end of an iteration: records the curve row (its clock paused
+// afterwards, also when recording throws), reports progress and returns the
+// report.
+TrainReport finish_iteration(CurveRecorder& curve, const Env& env, const CurveRow& row,
+                             const std::function<PolicySnapshot()>& policy, uint64_t iteration,
+                             double loss, double last_return, bool finished,
+                             ProgressReporter& progress);
 
 }  // namespace lfd
 

@@ -102,35 +102,17 @@ TrainReport PpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress
   summarize_episodes(eps, &last_return_, &row);
   row.values = {last_stats_.policy_loss, last_stats_.value_loss, last_stats_.entropy,
                 last_stats_.approx_kl,   last_stats_.clip_fraction, last_stats_.kl_ref, lr};
-  try {
-    curve_.record(*env_, row, [this] { return export_policy(); });
-  } catch (...) {
-    curve_.pause_clock();
-    throw;
-  }
-  curve_.pause_clock();
-  TrainReport report;
-  report.iteration = iteration_;
-  report.steps = steps_;
-  report.loss = last_stats_.policy_loss + ppo_.vf_coef * last_stats_.value_loss;
-  report.train_return = last_return_;
-  report.finished = finished();
-  progress.report(steps_, report.loss, last_return_);
-  report.elapsed_seconds = progress.elapsed();
-  return report;
+  const double loss = last_stats_.policy_loss + ppo_.vf_coef * last_stats_.value_loss;
+  return finish_iteration(curve_, *env_, row, [this] { return export_policy(); }, iteration_,
+                          loss, last_return_, finished(), progress);
 }
 
 PolicySnapshot PpoLearner::export_policy() const {
   if (!trained())
     fail(LFD_E_STATE, "%s has not been trained yet; call lfd_learner_train first", kOwner);
-  PolicySnapshot s =
-      ac_.snapshot("ppo", set_.collector.normalize_obs ? &collector_.obs_stats() : nullptr);
-  s.metadata["config"] = config_to_text(resolved_);
-  s.metadata["sdk_version"] =
-      strformat("%d.%d.%d", LFD_VERSION_MAJOR, LFD_VERSION_MINOR, LFD_VERSION_PATCH);
-  s.metadata["train_steps"] = std::to_string(steps_);
-  if (!std::isnan(last_return_)) s.metadata["train_return"] = strformat("%.6g", last_return_);
-  return s;
+  return online_snapshot(ac_, "ppo",
+                         set_.collector.normalize_obs ? &collector_.obs_stats() : nullptr,
+                         resolved_, steps_, last_return_);
 }
 
 LearnerState PpoLearner::save_state() const {

@@ -154,36 +154,16 @@ TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progres
   summarize_episodes(eps, &last_return_, &row);
   row.values = {stats.step.improvement, stats.step.expected_improvement, stats.step.kl,
                 stats.step.step_fraction, stats.critic.mse_after, stats.entropy};
-  try {
-    curve_.record(*env_, row, [this] { return export_policy(); });
-  } catch (...) {
-    curve_.pause_clock();
-    throw;
-  }
-  curve_.pause_clock();
-
-  TrainReport report;
-  report.iteration = iteration_;
-  report.steps = steps_;
-  report.loss = stats.critic.mse_after;
-  report.train_return = last_return_;
-  report.finished = finished();
-  progress.report(steps_, report.loss, last_return_);
-  report.elapsed_seconds = progress.elapsed();
-  return report;
+  return finish_iteration(curve_, *env_, row, [this] { return export_policy(); }, iteration_,
+                          stats.critic.mse_after, last_return_, finished(), progress);
 }
 
 PolicySnapshot TrpoLearner::export_policy() const {
   if (!trained())
     fail(LFD_E_STATE, "%s has not been trained yet; call lfd_learner_train first", kOwner);
-  PolicySnapshot s =
-      ac_.snapshot("trpo", set_.collector.normalize_obs ? &collector_.obs_stats() : nullptr);
-  s.metadata["config"] = config_to_text(resolved_);
-  s.metadata["sdk_version"] =
-      strformat("%d.%d.%d", LFD_VERSION_MAJOR, LFD_VERSION_MINOR, LFD_VERSION_PATCH);
-  s.metadata["train_steps"] = std::to_string(steps_);
-  if (!std::isnan(last_return_)) s.metadata["train_return"] = strformat("%.6g", last_return_);
-  return s;
+  return online_snapshot(ac_, "trpo",
+                         set_.collector.normalize_obs ? &collector_.obs_stats() : nullptr,
+                         resolved_, steps_, last_return_);
 }
 
 LearnerState TrpoLearner::save_state() const {
