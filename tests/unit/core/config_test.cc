@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "unit/status_of.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -11,14 +13,7 @@
 namespace lfd {
 namespace {
 
-lfd_status code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return LFD_OK;
-}
+using lfd::testing::code_of;
 
 std::string message_of(const std::function<void()>& f) {
   try {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "unit/status_of.h"
+
 #include <cmath>
 #include <functional>
 
@@ -10,14 +12,7 @@
 namespace lfd {
 namespace {
 
-lfd_status code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return LFD_OK;
-}
+using lfd::testing::code_of;
 
 TEST(ActionSpaceTest, BoxClipsIntoBounds) {
   ActionSpace s = ActionSpace::box(2, {-1, 0}, {1, 2});

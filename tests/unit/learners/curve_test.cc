@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "unit/status_of.h"
+
 #include <sys/stat.h>
 #include <cmath>
 #include <cstdio>
@@ -108,15 +110,7 @@ std::string without_wall(const std::string& path) {
   return out;
 }
 
-lfd_status code_of(const std::function<void()>& f, std::string* msg = nullptr) {
-  try {
-    f();
-  } catch (const Error& e) {
-    if (msg) *msg = e.what();
-    return e.code();
-  }
-  return LFD_OK;
-}
+using lfd::testing::code_of;
 
 CurveRow make_row(uint64_t steps, double a, double b) {
   CurveRow r;

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "unit/status_of.h"
+
 #include <cmath>
 #include <limits>
 
@@ -11,15 +13,7 @@
 namespace lfd {
 namespace {
 
-lfd_status code_of(const std::function<void()>& f, std::string* msg = nullptr) {
-  try {
-    f();
-  } catch (const Error& e) {
-    if (msg) *msg = e.what();
-    return e.code();
-  }
-  return LFD_OK;
-}
+using lfd::testing::code_of;
 
 TEST(OnlineTest, SettingsReadTheSharedKeysAndCheckThreads) {
   Config cfg = {{"num_envs", "2"}, {"num_threads", "3"}, {"hidden", "8"}, {"seed", "7"}};

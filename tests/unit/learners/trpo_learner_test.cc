@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "unit/status_of.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -19,15 +21,7 @@
 namespace lfd {
 namespace {
 
-lfd_status code_of(const std::function<void()>& f, std::string* msg = nullptr) {
-  try {
-    f();
-  } catch (const Error& e) {
-    if (msg) *msg = e.what();
-    return e.code();
-  }
-  return LFD_OK;
-}
+using lfd::testing::code_of;
 
 void run(Learner& l, Env& env, uint64_t steps) {
   l.set_env(&env);

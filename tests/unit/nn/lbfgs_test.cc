@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "unit/status_of.h"
+
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
@@ -27,14 +29,7 @@ double rosenbrock(const Vector& x, Vector* g) {
   return f;
 }
 
-lfd_status code_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return LFD_OK;
-}
+using lfd::testing::code_of;
 
 TEST(LbfgsTest, MinimisesRosenbrock) {
   Vector x(2);

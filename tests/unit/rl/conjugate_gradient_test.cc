@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "unit/status_of.h"
+
 #include <Eigen/QR>
 #include <cmath>
 
@@ -34,14 +36,7 @@ Eigen::VectorXd random_vector(Eigen::Index n, Rng& rng) {
   return v;
 }
 
-lfd_status code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return LFD_OK;
-}
+using lfd::testing::code_of;
 
 TEST(ConjugateGradient, SolvesRandomSpdSystemsOfSeveralSizesAndConditions) {
   Rng rng(11);

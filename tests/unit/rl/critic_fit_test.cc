@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "unit/status_of.h"
+
 #include <cmath>
 #include <limits>
 
@@ -11,14 +13,7 @@
 namespace lfd::rl {
 namespace {
 
-lfd_status code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return LFD_OK;
-}
+using lfd::testing::code_of;
 
 nn::Mlp make_vf(uint32_t in, std::vector<uint32_t> hidden, uint64_t seed) {
   Rng rng(seed);

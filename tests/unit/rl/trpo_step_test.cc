@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "unit/status_of.h"
+
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
@@ -17,14 +19,7 @@ namespace {
 
 using nn::Vector;
 
-lfd_status code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return LFD_OK;
-}
+using lfd::testing::code_of;
 
 // theta in R^n; KL(theta) = kl_scale * 1/2 d'Fd and
 // L(theta) = g'd - 1/2 d'Qd with d = theta - theta0.
