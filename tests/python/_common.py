@@ -24,3 +24,30 @@ def _find_cli():
 
 
 CLI = _find_cli()
+
+
+import subprocess  # noqa: E402
+import tempfile  # noqa: E402
+import unittest  # noqa: E402
+
+
+def run_cli(*args, cwd=None, env=None, timeout=120):
+    """Runs the lfd executable; returns the CompletedProcess (text output)."""
+    return subprocess.run([CLI] + list(args), cwd=cwd, env=env, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+class CliTestCase(unittest.TestCase):
+    """A test case with a temporary folder and an exit-status assertion."""
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.addCleanup(self.tmp.cleanup)
+        self.dir = self.tmp.name
+
+    def path(self, name):
+        return os.path.join(self.dir, name)
+
+    def assertOk(self, proc):
+        self.assertEqual(proc.returncode, 0,
+                         "stdout:\n%s\nstderr:\n%s" % (proc.stdout, proc.stderr))

@@ -7,30 +7,15 @@ import subprocess
 import tempfile
 import unittest
 
-from _common import CLI
+from _common import CLI, CliTestCase, run_cli as run
 
 ENV = "builtin:point_reach"
 
 
-def run(*args, cwd=None, timeout=60):
-    return subprocess.run([CLI] + list(args), cwd=cwd, capture_output=True, text=True,
-                          timeout=timeout)
 
 
 @unittest.skipIf(CLI is None or not os.path.exists(CLI), "lfd executable not built")
-class CliTest(unittest.TestCase):
-    def setUp(self):
-        self.tmp = tempfile.TemporaryDirectory()
-        self.addCleanup(self.tmp.cleanup)
-        self.dir = self.tmp.name
-
-    def path(self, name):
-        return os.path.join(self.dir, name)
-
-    def assertOk(self, proc):
-        self.assertEqual(proc.returncode, 0,
-                         "stdout:\n%s\nstderr:\n%s" % (proc.stdout, proc.stderr))
-
+class CliTest(CliTestCase):
     def test_help_and_version(self):
         proc = run("--help")
         self.assertOk(proc)

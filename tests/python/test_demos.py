@@ -16,7 +16,7 @@ import sys
 import tempfile
 import unittest
 
-from _common import CLI, REPO, lfd
+from _common import CLI, REPO, lfd, CliTestCase, run_cli as run
 
 # Scripted-expert tasks are cheap (milliseconds an episode); locomotion episodes are long.
 EPISODES = 10
@@ -35,9 +35,6 @@ TASK_SETTINGS = {
 }
 
 
-def run(*args, cwd=None, env=None, timeout=120):
-    return subprocess.run([CLI] + list(args), cwd=cwd, capture_output=True, text=True,
-                          timeout=timeout, env=env)
 
 
 def experts_dir():
@@ -89,19 +86,7 @@ def level_stats(path):
 
 
 @unittest.skipIf(CLI is None or not os.path.exists(CLI), "lfd executable not built")
-class DemosTest(unittest.TestCase):
-    def setUp(self):
-        self.tmp = tempfile.TemporaryDirectory()
-        self.addCleanup(self.tmp.cleanup)
-        self.dir = self.tmp.name
-
-    def path(self, name):
-        return os.path.join(self.dir, name)
-
-    def assertOk(self, proc):
-        self.assertEqual(proc.returncode, 0,
-                         "stdout:\n%s\nstderr:\n%s" % (proc.stdout, proc.stderr))
-
+class DemosTest(CliTestCase):
     def generate(self, env, levels, *extra, out="d.lfdd"):
         proc = run("demos", "generate", "--env", env, "--levels", ",".join(levels), *extra,
                    "-o", self.path(out), "--force")

@@ -6,16 +6,13 @@ import tempfile
 import unittest
 import xml.etree.ElementTree as ET
 
-from _common import CLI
+from _common import CLI, CliTestCase, run_cli as run
 
 SVG = "{http://www.w3.org/2000/svg}"
 HEADER = ["steps", "wall_seconds", "train_return", "train_success", "eval_return", "eval_std",
           "eval_success", "eval_length", "policy_loss"]
 
 
-def run(*args, cwd=None):
-    return subprocess.run([CLI] + list(args), cwd=cwd, capture_output=True, text=True,
-                          timeout=60)
 
 
 def points(element):
@@ -28,15 +25,7 @@ def points(element):
 
 
 @unittest.skipIf(CLI is None or not os.path.exists(CLI), "lfd executable not built")
-class PlotTest(unittest.TestCase):
-    def setUp(self):
-        self.tmp = tempfile.TemporaryDirectory()
-        self.addCleanup(self.tmp.cleanup)
-        self.dir = self.tmp.name
-
-    def path(self, name):
-        return os.path.join(self.dir, name)
-
+class PlotTest(CliTestCase):
     def write_curve(self, name, rows, header=HEADER):
         """rows: dicts of column -> value (missing or None = empty cell)."""
         with open(self.path(name), "w") as f:
