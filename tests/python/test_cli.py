@@ -4,7 +4,6 @@ import json
 import os
 import pty
 import subprocess
-import tempfile
 import unittest
 
 from _common import CLI, CliTestCase, run_cli as run

@@ -11,9 +11,7 @@ import json
 import math
 import os
 import shutil
-import subprocess
 import sys
-import tempfile
 import unittest
 
 from _common import CLI, REPO, lfd, CliTestCase, run_cli as run

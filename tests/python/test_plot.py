@@ -1,8 +1,6 @@
 """`lfd plot`: learning-curve CSV files drawn as SVG (docs/curves.md)."""
 
 import os
-import subprocess
-import tempfile
 import unittest
 import xml.etree.ElementTree as ET
 
