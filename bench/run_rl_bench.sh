@@ -8,6 +8,9 @@
 # docs/results/rl_hopper.svg (never edit them by hand: re-run this).
 #   bench/run_rl_bench.sh [BUILD_DIR] (default build/bench)
 #   SEEDS="0 1 2" STEPS=1000000 CONFIGS="sb3_default rl_zoo" (defaults)
+#   Each run's result and curve are kept in RUNS_DIR (default BUILD_DIR/rl_runs)
+#   and not rerun while they exist (RERUN=1 reruns), so configs can be run
+#   at different times; the table covers every run of CONFIGS in RUNS_DIR.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${1:-$ROOT/build/bench}"
@@ -18,6 +21,8 @@ OUT="$ROOT/docs/results/rl.md"
 SVG="$ROOT/docs/results/rl_hopper.svg"
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$BUILD" -j"$(nproc)" --target lfd lfd_cli lfd_mujoco bench_capi_ppo_bench >/dev/null
+RUNS_DIR="${RUNS_DIR:-$BUILD/rl_runs}"
+mkdir -p "$RUNS_DIR"
 TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 
@@ -33,49 +38,57 @@ config_of() {
   esac
 }
 
-LOAD_START="$(cut -d' ' -f1-3 /proc/loadavg)"
 : >"$TMP/runs.jsonl"
 curves=()
 for c in $CONFIGS; do
   args=()
   for kv in $(config_of "$c"); do args+=(--config "$kv"); done
   for s in $SEEDS; do
-    csv="$TMP/${c}_seed$s.csv"
-    "$BUILD/bench/capi_ppo_bench" --env mujoco:hopper --seed "$s" --label "$c" \
-      "${args[@]}" --config "steps=$STEPS" --config "curve_file=$csv" --config eval_every=0 \
-      >>"$TMP/runs.jsonl"
-    curves+=("$csv")
+    run="$RUNS_DIR/${c}_seed$s"
+    if [ ! -f "$run.json" ] || [ "${RERUN:-0}" = 1 ]; then
+      load0="$(cut -d' ' -f1 /proc/loadavg)"
+      "$BUILD/bench/capi_ppo_bench" --env mujoco:hopper --seed "$s" --label "$c" \
+        "${args[@]}" --config "steps=$STEPS" --config "curve_file=$run.csv" \
+        --config eval_every=0 >"$run.tmp"
+      # The 1-minute load average before and after the run (other work on the
+      # machine distorts the timings).
+      /usr/bin/python3 -c 'import json,sys; r=json.loads(open(sys.argv[1]).read()); r["load"]=[float(sys.argv[2]), float(open("/proc/loadavg").read().split()[0])]; print(json.dumps(r))' \
+        "$run.tmp" "$load0" >"$run.json"
+      rm -f "$run.tmp"
+    fi
+    cat "$run.json" >>"$TMP/runs.jsonl"
+    curves+=("$run.csv")
   done
 done
-LOAD_END="$(cut -d' ' -f1-3 /proc/loadavg)"
 "$BUILD/bin/lfd" plot "${curves[@]}" -o "$SVG" --force --x steps --y train_return \
   --title "PPO on mujoco:hopper: training return (mean and min..max over seeds)"
 
-/usr/bin/python3 - "$TMP/runs.jsonl" "$OUT" "$STEPS" "$LOAD_START" "$LOAD_END" \
+/usr/bin/python3 - "$TMP/runs.jsonl" "$OUT" "$STEPS" \
   "$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)" "$(nproc)" <<'PY'
 import json, sys, statistics, datetime
 rows = [json.loads(l) for l in open(sys.argv[1])]
-out, steps, load0, load1, commit, ncpu = sys.argv[2:8]
+out, steps, commit, ncpu = sys.argv[2:6]
 def ms(xs):
     m = statistics.mean(xs)
     return "%.1f ± %.1f" % (m, statistics.stdev(xs) if len(xs) > 1 else 0.0)
 names = {"sb3_default": "`ppo` defaults (SB3): 64,64 tanh, 2048 steps/rollout, 10 epochs, minibatch 64",
          "rl_zoo": "RL Zoo Hopper-v3 preset: 256,256 relu, 512 steps/rollout, 5 epochs, minibatch 32"}
 L = ["# Online RL engine: PPO on `mujoco:hopper`", "",
-     "Written by `bench/run_rl_bench.sh` (%s, commit %s, %s cores; load average %s at the start, "
-     "%s at the end). Each run trains the `ppo` learner for %s env steps on one env through "
+     "Written by `bench/run_rl_bench.sh` (%s, commit %s, %s cores). Each run trains the `ppo` learner for %s env steps on one env through "
      "the C ABI (`bench/capi_ppo_bench.cc`): the task's env is wrapped in a host env that times "
      "every reset and step, so *sim* is the simulation inside the run and *learning* is "
      "everything else (inference, normalization, GAE, PPO updates). The return is the "
      "deterministic policy's mean over 10 episodes (reset seeds from 1000000) after training." %
-     (datetime.date.today().isoformat(), commit, ncpu, load0, load1, steps), "",
-     "Target: total wall time ≤ 2× the simulation time of the same steps.", "",
-     "| config | seed | env steps | total (s) | sim (s) | learning (s) | total / sim | return |",
-     "|---|---|---|---|---|---|---|---|"]
+     (datetime.date.today().isoformat(), commit, ncpu, steps), "",
+     "Target: total wall time ≤ 2× the simulation time of the same steps. The last column is the "
+     "machine's 1-minute load average before and after the run: above 1 means other work shared "
+     "the 2 cores, which slows both parts of a run.", "",
+     "| config | seed | env steps | total (s) | sim (s) | learning (s) | total / sim | return | load before, after |",
+     "|---|---|---|---|---|---|---|---|---|"]
 for r in rows:
-    L.append("| %s | %d | %d | %.1f | %.1f | %.1f | %.2f | %.1f ± %.1f |" % (
+    L.append("| %s | %d | %d | %.1f | %.1f | %.1f | %.2f | %.1f ± %.1f | %.1f, %.1f |" % (
         r["label"], r["seed"], r["steps"], r["total_s"], r["sim_s"], r["learn_s"], r["ratio"],
-        r["eval_return"], r["eval_std"]))
+        r["eval_return"], r["eval_std"], r["load"][0], r["load"][1]))
 L += ["", "Over seeds (mean ± std), beside RL Zoo's PPO on Hopper-v3 at 1M steps (≈ 2400):", "",
       "| config | runs | total / sim | target ≤ 2 | return at the end |", "|---|---|---|---|---|"]
 for label in dict.fromkeys(r["label"] for r in rows):

@@ -23,17 +23,16 @@ struct Preset {
   std::vector<std::string> config;
 };
 
-// RL Zoo (rl-baselines3-zoo, hyperparams/ppo.yml) for the Gym v3 MuJoCo
-// tasks, all with VecNormalize (our normalize_obs / normalize_reward
-// defaults), one env, constant learning rate.
+// Per task, what gave the better demonstrator in bench/train_experts.sh's
+// runs (docs/experts.md): RL Zoo's tuned PPO (rl-baselines3-zoo,
+// hyperparams/ppo.yml, with VecNormalize = our normalize_obs /
+// normalize_reward defaults, one env, constant learning rate) or SB3's
+// defaults (the learner's own, with a linear learning-rate decay).
 const std::vector<Preset>& presets() {
   static const std::vector<Preset> kPresets = {
-      {"mujoco:hopper",
-       "RL Zoo PPO Hopper-v3",
-       {"steps_per_rollout=512", "minibatch_size=32", "gamma=0.999", "lr=9.80828e-05",
-        "lr_schedule=constant", "ent_coef=0.00229519", "clip=0.2", "epochs=5", "lambda=0.99",
-        "max_grad_norm=0.7", "vf_coef=0.835671", "log_std_init=-2", "ortho_init=false",
-        "activation=relu", "hidden=256,256"}},
+      // With RL Zoo's Hopper-v3 preset our runs learned to stand still; the
+      // defaults hop (docs/results/rl.md compares the two over 3 seeds).
+      {"mujoco:hopper", "SB3's PPO defaults", {}},
       {"mujoco:walker2d",
        "RL Zoo PPO Walker2d-v3",
        {"steps_per_rollout=512", "minibatch_size=32", "gamma=0.99", "lr=5.05041e-05",
@@ -46,7 +45,10 @@ const std::vector<Preset>& presets() {
         "lr_schedule=constant", "ent_coef=0.000401762", "clip=0.1", "epochs=20", "lambda=0.92",
         "max_grad_norm=0.8", "vf_coef=0.58096", "log_std_init=-2", "ortho_init=false",
         "activation=relu", "hidden=256,256"}},
-      {"mujoco:ant", "RL Zoo PPO Ant-v3 (SB3 defaults)", {"lr_schedule=constant"}},
+      {"mujoco:ant", "RL Zoo PPO Ant-v3 (SB3 defaults, constant lr)", {"lr_schedule=constant"}},
+      // 1M-step runs lost their balance late in training; 300k steps with the
+      // learning rate decayed to 0 by then gave the steadier demonstrator.
+      {"mujoco:inverted_double_pendulum", "SB3's PPO defaults, 300k steps", {"steps=300000"}},
   };
   return kPresets;
 }
