@@ -1,8 +1,8 @@
 """`lfd demos generate` and `lfd demos stats` (docs/demos.md), run as subprocesses.
 
 The main test generates a graded set (level 0 best) for every task `lfd envs` lists and checks
-that the levels are ordered by return. Locomotion tasks have no scripted expert: they are skipped
-(with a message) while their committed PPO snapshot experts/<prefix>_<task>.lfdp is absent.
+that the levels are ordered by return. Locomotion tasks have no scripted expert: their
+committed PPO snapshot experts/<prefix>_<task>.lfdp must exist (a missing one fails the test).
 Every task runs at its full horizon with few episodes (10 per level, 4 for locomotion): the whole
 module takes about 15 s in Release on the 2-core machine, so it needs no ASan special case.
 """
@@ -92,15 +92,13 @@ class DemosTest(CliTestCase):
         return self.path(out), proc
 
     def test_levels_are_ordered_by_return_on_every_task(self):
-        skipped, margins = [], []
+        margins = []
         for task, has_scripted in listed_tasks():
             settings = TASK_SETTINGS.get(task, {})
-            if not has_scripted and not os.path.exists(os.path.join(experts_dir(),
-                                                                    expert_file(task))):
-                skipped.append(task)
-                print("\nskipping %s: no scripted expert and no snapshot %s" %
-                      (task, os.path.join(experts_dir(), expert_file(task))), file=sys.stderr)
-                continue
+            if not has_scripted:
+                snapshot = os.path.join(experts_dir(), expert_file(task))
+                self.assertTrue(os.path.exists(snapshot), "%s has no scripted expert and its "
+                                "snapshot %s is missing" % (task, snapshot))
             levels = settings.get("levels", DEFAULT_LEVELS)
             options = settings.get("options", "")
             spec = task + ("?" + options if options else "")
@@ -121,8 +119,6 @@ class DemosTest(CliTestCase):
                                                            for i in range(len(levels)))))
                 self.assertEqual(meta["task"].split("?")[0], task)
         print("\nmean return per level:\n  " + "\n  ".join(margins), file=sys.stderr)
-        if skipped:
-            print("skipped (expert snapshot absent): " + ", ".join(skipped), file=sys.stderr)
 
     def test_bad_specs_exit_2_naming_the_spec_and_the_grammar(self):
         for spec in ("bogus", "expert+noise=-1", "expert+noise=x", "expert+eps=2",
