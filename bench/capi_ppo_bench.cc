@@ -1,5 +1,5 @@
-// End-to-end PPO training time against the simulation time inside it,
-// through the C ABI. The task's env is wrapped in a host (callback) env that
+// End-to-end training time of an online learner (PPO by default, or
+// --algo trpo) against the simulation time inside it, through the C ABI. The task's env is wrapped in a host (callback) env that
 // forwards to it and times every reset and step, so "sim" is exactly the
 // simulator work of the training run's own steps; "learning" is the rest
 // (policy inference, normalization, GAE, the PPO update). A host env means
@@ -7,8 +7,8 @@
 // deterministic policy is evaluated on the task. One JSON line on stdout
 // (bench/run_rl_bench.sh collects them into docs/results/rl.md).
 //
-//   capi_ppo_bench --env SPEC [--seed N] [--label NAME] [--eval-episodes N]
-//                  [--config key=value]...
+//   capi_ppo_bench --env SPEC [--algo ppo|trpo] [--seed N] [--label NAME]
+//                  [--eval-episodes N] [--config key=value]...
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -66,7 +66,7 @@ int32_t timed_set_state(const double* state, float* obs, void* user) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string spec = "mujoco:hopper", label = "ppo";
+  std::string spec = "mujoco:hopper", label = "ppo", algo = "ppo";
   uint64_t seed = 0;
   uint32_t eval_episodes = 10;
   std::vector<std::pair<std::string, std::string>> config;
@@ -75,6 +75,8 @@ int main(int argc, char** argv) {
     const bool has_value = i + 1 < argc;
     if (a == "--env" && has_value) {
       spec = argv[++i];
+    } else if (a == "--algo" && has_value) {
+      algo = argv[++i];
     } else if (a == "--seed" && has_value) {
       seed = std::strtoull(argv[++i], nullptr, 10);
     } else if (a == "--label" && has_value) {
@@ -92,7 +94,7 @@ int main(int argc, char** argv) {
       config.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
     } else {
       std::fprintf(stderr,
-                   "usage: capi_ppo_bench --env SPEC [--seed N] [--label NAME] "
+                   "usage: capi_ppo_bench --env SPEC [--algo ppo|trpo] [--seed N] [--label NAME] "
                    "[--eval-episodes N] [--config key=value]...\n");
       return 2;
     }
@@ -131,7 +133,7 @@ int main(int argc, char** argv) {
                                       kv.first.c_str());
   check(lfd_config_set(cfg, "seed", std::to_string(seed).c_str()), "seed");
   lfd_learner* learner = nullptr;
-  check(lfd_learner_create("ppo", cfg, &learner), "ppo");
+  check(lfd_learner_create(algo.c_str(), cfg, &learner), algo.c_str());
   check(lfd_learner_set_env(learner, host), "set_env");
 
   const auto start = Clock::now();
@@ -154,11 +156,11 @@ int main(int argc, char** argv) {
   lfd_eval_result ev = LFD_EVAL_RESULT_INIT;
   check(lfd_evaluate(policy, timed.inner, eval_episodes, 1000000, &ev), "evaluate");
 
-  std::printf("{\"label\": \"%s\", \"env\": \"%s\", \"seed\": %llu, \"steps\": %llu, "
+  std::printf("{\"label\": \"%s\", \"algo\": \"%s\", \"env\": \"%s\", \"seed\": %llu, \"steps\": %llu, "
               "\"env_steps_timed\": %llu, \"total_s\": %.3f, \"sim_s\": %.3f, "
               "\"learn_s\": %.3f, \"ratio\": %.4f, \"eval_return\": %.3f, \"eval_std\": %.3f, "
               "\"eval_episodes\": %u, \"train_return\": %.3f}\n",
-              label.c_str(), spec.c_str(), static_cast<unsigned long long>(seed),
+              label.c_str(), algo.c_str(), spec.c_str(), static_cast<unsigned long long>(seed),
               static_cast<unsigned long long>(rep.steps),
               static_cast<unsigned long long>(timed.steps), total, timed.seconds,
               total - timed.seconds, total / timed.seconds, ev.mean_return, ev.std_return,
