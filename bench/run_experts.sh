@@ -23,9 +23,8 @@ for task in $tasks; do
   stem="${task/:/_}"
   levels=()
   if [ -f "$ROOT/experts/$stem.lfdp" ]; then
-    for f in "$ROOT/experts/$stem"@*.lfdp; do
-      [ -f "$f" ] || continue
-      levels+=("expert@$(basename "$f" .lfdp | sed 's/.*@//')")
+    for n in $(ls "$ROOT/experts/$stem"@*.lfdp 2>/dev/null | sed 's/.*@//; s/\.lfdp$//' | sort -n); do
+      levels+=("expert@$n")
     done
     levels+=("expert")
   else

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# PPO on mujoco:hopper for 1M env steps, 3 seeds, with two configurations:
-# the `ppo` learner's defaults (SB3's) and RL Zoo's tuned Hopper-v3 preset
-# (the one `lfd expert train` uses). Per run: total wall time, its split into
+# Online RL on mujoco:hopper for 1M env steps, 3 seeds, with three
+# configurations: the `ppo` learner's defaults (SB3's; what `lfd expert train`
+# uses for hopper), RL Zoo's tuned Hopper-v3 PPO preset, and the `trpo`
+# learner's defaults. Per run: total wall time, its split into
 # simulation (timed inside the env's reset/step, bench/capi_ppo_bench.cc) and
 # learning, the deterministic return at the end (10 episodes); the training-
 # return curves of all runs as one plot. Writes docs/results/rl.md and
 # docs/results/rl_hopper.svg (never edit them by hand: re-run this).
 #   bench/run_rl_bench.sh [BUILD_DIR] (default build/bench)
-#   SEEDS="0 1 2" STEPS=1000000 CONFIGS="sb3_default rl_zoo" (defaults)
+#   SEEDS="0 1 2" STEPS=1000000 CONFIGS="sb3_default rl_zoo trpo" (defaults)
 #   Each run's result and curve are kept in RUNS_DIR (default BUILD_DIR/rl_runs)
 #   and not rerun while they exist (RERUN=1 reruns), so configs can be run
 #   at different times; the table covers every run of CONFIGS in RUNS_DIR.
@@ -16,7 +17,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${1:-$ROOT/build/bench}"
 SEEDS="${SEEDS:-0 1 2}"
 STEPS="${STEPS:-1000000}"
-CONFIGS="${CONFIGS:-sb3_default rl_zoo}"
+CONFIGS="${CONFIGS:-sb3_default rl_zoo trpo}"
 OUT="$ROOT/docs/results/rl.md"
 SVG="$ROOT/docs/results/rl_hopper.svg"
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
@@ -26,9 +27,16 @@ mkdir -p "$RUNS_DIR"
 TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 
+algo_of() {
+  case "$1" in
+    trpo) echo trpo ;;
+    *) echo ppo ;;
+  esac
+}
+
 config_of() {
   case "$1" in
-    sb3_default) echo "" ;;
+    sb3_default | trpo) echo "" ;;
     # RL Zoo hyperparams/ppo.yml, Hopper-v3 (as sdk/cli/expert.cc's preset).
     rl_zoo) echo "steps_per_rollout=512 minibatch_size=32 gamma=0.999 lr=9.80828e-05
                   lr_schedule=constant ent_coef=0.00229519 clip=0.2 epochs=5 lambda=0.99
@@ -47,7 +55,8 @@ for c in $CONFIGS; do
     run="$RUNS_DIR/${c}_seed$s"
     if [ ! -f "$run.json" ] || [ "${RERUN:-0}" = 1 ]; then
       load0="$(cut -d' ' -f1 /proc/loadavg)"
-      "$BUILD/bench/capi_ppo_bench" --env mujoco:hopper --seed "$s" --label "$c" \
+      "$BUILD/bench/capi_ppo_bench" --env mujoco:hopper --algo "$(algo_of "$c")" \
+        --seed "$s" --label "$c" \
         "${args[@]}" --config "steps=$STEPS" --config "curve_file=$run.csv" \
         --config eval_every=0 >"$run.tmp"
       # The 1-minute load average before and after the run (other work on the
@@ -61,7 +70,7 @@ for c in $CONFIGS; do
   done
 done
 "$BUILD/bin/lfd" plot "${curves[@]}" -o "$SVG" --force --x steps --y train_return \
-  --title "PPO on mujoco:hopper: training return (mean and min..max over seeds)"
+  --title "mujoco:hopper: training return (mean and min..max over seeds)"
 
 /usr/bin/python3 - "$TMP/runs.jsonl" "$OUT" "$STEPS" \
   "$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)" "$(nproc)" <<'PY'
@@ -72,9 +81,10 @@ def ms(xs):
     m = statistics.mean(xs)
     return "%.1f ± %.1f" % (m, statistics.stdev(xs) if len(xs) > 1 else 0.0)
 names = {"sb3_default": "`ppo` defaults (SB3): 64,64 tanh, 2048 steps/rollout, 10 epochs, minibatch 64",
-         "rl_zoo": "RL Zoo Hopper-v3 preset: 256,256 relu, 512 steps/rollout, 5 epochs, minibatch 32"}
-L = ["# Online RL engine: PPO on `mujoco:hopper`", "",
-     "Written by `bench/run_rl_bench.sh` (%s, commit %s, %s cores). Each run trains the `ppo` learner for %s env steps on one env through "
+         "rl_zoo": "`ppo` with RL Zoo's Hopper-v3 preset: 256,256 relu, 512 steps/rollout, 5 epochs, minibatch 32",
+         "trpo": "`trpo` defaults: 64,64 tanh, 2048 steps/rollout, max KL 0.01, CG 20, L-BFGS critic"}
+L = ["# Online RL engine: PPO and TRPO on `mujoco:hopper`", "",
+     "Written by `bench/run_rl_bench.sh` (%s, commit %s, %s cores). Each run trains a learner for %s env steps on one env through "
      "the C ABI (`bench/capi_ppo_bench.cc`): the task's env is wrapped in a host env that times "
      "every reset and step, so *sim* is the simulation inside the run and *learning* is "
      "everything else (inference, normalization, GAE, PPO updates). The return is the "
@@ -89,7 +99,8 @@ for r in rows:
     L.append("| %s | %d | %d | %.1f | %.1f | %.1f | %.2f | %.1f ± %.1f | %.1f, %.1f |" % (
         r["label"], r["seed"], r["steps"], r["total_s"], r["sim_s"], r["learn_s"], r["ratio"],
         r["eval_return"], r["eval_std"], r["load"][0], r["load"][1]))
-L += ["", "Over seeds (mean ± std), beside RL Zoo's PPO on Hopper-v3 at 1M steps (≈ 2400):", "",
+L += ["", "Over seeds (mean ± std), beside RL Zoo's PPO on Hopper-v3 at 1M steps (≈ 2400). Our "
+      "hopper follows Gymnasium's v4 model (docs/envs/mujoco_locomotion.md), not Gym v3's:", "",
       "| config | runs | total / sim | target ≤ 2 | return at the end |", "|---|---|---|---|---|"]
 for label in dict.fromkeys(r["label"] for r in rows):
     rs = [r for r in rows if r["label"] == label]
@@ -100,7 +111,7 @@ for label in dict.fromkeys(r["label"] for r in rows):
                               statistics.stdev(ratios) if len(ratios) > 1 else 0.0),
              met, ms([r["eval_return"] for r in rs])))
 L += ["", "Training return over env steps (all runs; mean line and min..max band per config):", "",
-      "![PPO on hopper](rl_hopper.svg)", ""]
+      "![hopper learning curves](rl_hopper.svg)", ""]
 open(out, "w").write("\n".join(L) + "\n")
 print("wrote", out)
 PY

@@ -23,8 +23,7 @@ struct Preset {
   std::vector<std::string> config;
 };
 
-// Per task, what gave the better demonstrator in bench/train_experts.sh's
-// runs (docs/experts.md): RL Zoo's tuned PPO (rl-baselines3-zoo,
+// Per task, what gave the better demonstrator (docs/experts.md): RL Zoo's tuned PPO (rl-baselines3-zoo,
 // hyperparams/ppo.yml, with VecNormalize = our normalize_obs /
 // normalize_reward defaults, one env, constant learning rate) or SB3's
 // defaults (the learner's own, with a linear learning-rate decay).
@@ -33,19 +32,18 @@ const std::vector<Preset>& presets() {
       // With RL Zoo's Hopper-v3 preset our runs learned to stand still; the
       // defaults hop (docs/results/rl.md compares the two over 3 seeds).
       {"mujoco:hopper", "SB3's PPO defaults", {}},
-      {"mujoco:walker2d",
-       "RL Zoo PPO Walker2d-v3",
-       {"steps_per_rollout=512", "minibatch_size=32", "gamma=0.99", "lr=5.05041e-05",
-        "lr_schedule=constant", "ent_coef=0.000585045", "clip=0.1", "epochs=20", "lambda=0.95",
-        "max_grad_norm=1", "vf_coef=0.871923", "log_std_init=-2", "ortho_init=false",
-        "activation=relu", "hidden=256,256"}},
+      // The same for Walker2d-v3's preset: it fell within about half the
+      // horizon where the defaults walk the whole episode.
+      {"mujoco:walker2d", "SB3's PPO defaults", {}},
       {"mujoco:halfcheetah",
        "RL Zoo PPO HalfCheetah-v3",
        {"steps_per_rollout=512", "minibatch_size=64", "gamma=0.98", "lr=2.0633e-05",
         "lr_schedule=constant", "ent_coef=0.000401762", "clip=0.1", "epochs=20", "lambda=0.92",
         "max_grad_norm=0.8", "vf_coef=0.58096", "log_std_init=-2", "ortho_init=false",
         "activation=relu", "hidden=256,256"}},
-      {"mujoco:ant", "RL Zoo PPO Ant-v3 (SB3 defaults, constant lr)", {"lr_schedule=constant"}},
+      // RL Zoo's Ant-v3 entry is SB3's defaults with a constant learning rate;
+      // the linear decay gave the steadier walker here.
+      {"mujoco:ant", "SB3's PPO defaults", {}},
       // 1M-step runs lost their balance late in training; 300k steps with the
       // learning rate decayed to 0 by then gave the steadier demonstrator.
       {"mujoco:inverted_double_pendulum", "SB3's PPO defaults, 300k steps", {"steps=300000"}},
