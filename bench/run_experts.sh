@@ -53,8 +53,9 @@ import json, sys, datetime
 rows = [json.loads(l) for l in open(sys.argv[1])]
 out, episodes, commit = sys.argv[2], sys.argv[3], sys.argv[4]
 # RL Zoo PPO at 1M steps on the Gym v3 tasks (issue 4's reference figures).
-zoo = {"mujoco:hopper": "≈ 2400", "mujoco:walker2d": "≈ 3500", "mujoco:halfcheetah": "≈ 5800",
-       "mujoco:ant": "≈ 1300"}
+zoo_value = {"mujoco:hopper": 2400, "mujoco:walker2d": 3500, "mujoco:halfcheetah": 5800,
+             "mujoco:ant": 1300}
+zoo = {k: "≈ %d" % v for k, v in zoo_value.items()}
 def f(x):
     return "-" if x is None else "%.1f" % x
 lines = ["# Experts: every task's demonstrator", "",
@@ -74,6 +75,16 @@ for r in rows:
         r["task"], who, f(s.get("mean_return")), f(s.get("std_return")), f(s.get("min_return")),
         f(s.get("max_return")), 100.0 * (s.get("success_rate") or 0.0),
         zoo.get(r["task"], "-") if r["level"] == "expert" else ""))
+verdicts = []
+for r in rows:
+    if r["level"] == "expert" and r["task"] in zoo_value:
+        m = r["stats"].get("mean_return")
+        verdicts.append("`%s` %s (%.0f against ≈ %d)" % (
+            r["task"], "at or above" if m is not None and m >= zoo_value[r["task"]] else "BELOW",
+            m if m is not None else float("nan"), zoo_value[r["task"]]))
+if verdicts:
+    lines += ["", "Final snapshots against RL Zoo's PPO at 1M steps (issue 4's target, on Gym v3 "
+              "models; ours follow Gymnasium v4's): " + "; ".join(verdicts) + "."]
 open(out, "w").write("\n".join(lines) + "\n")
 print("wrote", out)
 PY
