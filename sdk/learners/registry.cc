@@ -5,10 +5,13 @@
 #include "learners/learner.h"
 #include "learners/ppo/ppo.h"
 #include "learners/trpo/trpo.h"
+#include "learners/vins/vins.h"
 
 namespace lfd {
 
 const std::vector<LearnerInfo>& learner_registry() {
+  static const bool vins_procedure = (register_vins_shoot(), true);  // for "vins" snapshots
+  (void)vins_procedure;
   static const std::vector<LearnerInfo> registry = {
       {"bc", "behavior cloning (MSE, Gaussian NLL, or cross-entropy), optionally level-weighted",
        [](const Config& c) { return std::unique_ptr<Learner>(new BcLearner(c)); }},
@@ -16,6 +19,8 @@ const std::vector<LearnerInfo>& learner_registry() {
        [](const Config& c) { return std::unique_ptr<Learner>(new PpoLearner(c)); }},
       {"trpo", "trust region policy optimization (online; natural gradient under a KL bound)",
        [](const Config& c) { return std::unique_ptr<Learner>(new TrpoLearner(c)); }},
+      {"vins", "VINS: BC plus value-guided shooting with a negatively sampled value and a model",
+       [](const Config& c) { return std::unique_ptr<Learner>(new VinsLearner(c)); }},
   };
   return registry;
 }

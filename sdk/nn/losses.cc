@@ -51,4 +51,26 @@ float mse_loss(const Matrix& pred, const Matrix& target, const Vector* w, Matrix
   return loss;
 }
 
+float l2_norm_loss(const Matrix& pred, const Matrix& target, const Vector* w, Matrix* grad) {
+  if (pred.rows() != target.rows() || pred.cols() != target.cols())
+    fail(LFD_E_DIMENSION, "l2_norm_loss: prediction is %ldx%ld but target is %ldx%ld",
+         static_cast<long>(pred.rows()), static_cast<long>(pred.cols()),
+         static_cast<long>(target.rows()), static_cast<long>(target.cols()));
+  if (pred.rows() == 0) fail(LFD_E_DIMENSION, "l2_norm_loss: prediction has 0 rows");
+  const RowVector s = sample_scale(w, pred.cols(), "l2_norm_loss");
+  if (grad) grad->resize(pred.rows(), pred.cols());
+  double loss = 0.0;
+  for (Eigen::Index i = 0; i < pred.cols(); ++i) {
+    const float n = (pred.col(i) - target.col(i)).norm();
+    loss += static_cast<double>(s[i]) * n;
+    if (grad) {
+      if (n > 0.0f)
+        grad->col(i) = (pred.col(i) - target.col(i)) * (s[i] / n);
+      else
+        grad->col(i).setZero();
+    }
+  }
+  return static_cast<float>(loss);
+}
+
 }  // namespace lfd::nn

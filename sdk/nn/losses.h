@@ -19,6 +19,11 @@ RowVector sample_scale(const Vector* w, Eigen::Index batch, const char* what);
 // LFD_E_DIMENSION when shapes differ.
 float mse_loss(const Matrix& pred, const Matrix& target, const Vector* w, Matrix* grad);
 
+// Unsquared Euclidean distance, l_i = ||p_i - t_i||_2 (VINS's model loss),
+// grad_di = s_i (p_di - t_di) / l_i, and 0 for a sample with l_i = 0 (a
+// subgradient). Throws LFD_E_DIMENSION when shapes differ.
+float l2_norm_loss(const Matrix& pred, const Matrix& target, const Vector* w, Matrix* grad);
+
 }  // namespace lfd::nn
 
 #endif  // LFD_SDK_NN_LOSSES_H_

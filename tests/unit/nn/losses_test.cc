@@ -56,6 +56,43 @@ TEST(MseLoss, UniformWeightsEqualNoWeights) {
   EXPECT_LT((g1 - g2).cwiseAbs().maxCoeff(), 1e-6f);
 }
 
+TEST(L2NormLoss, ValueIsMeanEuclideanDistanceNotMse) {
+  Matrix p(2, 2), t(2, 2);
+  p << 3, 0, 4, 1;
+  t << 0, 0, 0, 0;
+  // Samples (3,4) and (0,1): distances 5 and 1; the MSE would be (12.5 + 0.5) / 2.
+  EXPECT_FLOAT_EQ(l2_norm_loss(p, t, nullptr, nullptr), 3.0f);
+  EXPECT_FLOAT_EQ(mse_loss(p, t, nullptr, nullptr), 6.5f);
+  Vector w(2);
+  w << 1, 3;
+  EXPECT_FLOAT_EQ(l2_norm_loss(p, t, &w, nullptr), (5.0f + 3.0f) / 4.0f);
+  Matrix g;
+  l2_norm_loss(p, p, nullptr, &g);  // zero distance: zero subgradient, no NaN
+  EXPECT_EQ(g.cwiseAbs().maxCoeff(), 0.0f);
+}
+
+TEST(L2NormLoss, GradientMatchesFiniteDifferences) {
+  Rng rng(4);
+  Matrix p = random_matrix(3, 5, rng);
+  const Matrix t = random_matrix(3, 5, rng);
+  Vector w(5);
+  w << 0.5f, 2.0f, 0.0f, 1.0f, 3.0f;
+  const Vector* no_weights = nullptr;
+  for (const Vector* wp : {no_weights, static_cast<const Vector*>(&w)}) {
+    Matrix g;
+    l2_norm_loss(p, t, wp, &g);
+    auto f = [&] { return static_cast<double>(l2_norm_loss(p, t, wp, nullptr)); };
+    EXPECT_LT(fd_rel_error(p.data(), p.size(), f, g.data()), kFdTol);
+    EXPECT_GT(fd_rel_error_of_wrong(p.data(), p.size(), f, g.data()), kFdTol);
+  }
+  try {
+    l2_norm_loss(Matrix::Zero(2, 3), Matrix::Zero(3, 2), nullptr, nullptr);
+    FAIL() << "shape mismatch accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), LFD_E_DIMENSION);
+  }
+}
+
 TEST(SampleScale, RejectsBadWeights) {
   auto code_of = [](const Vector& w, Eigen::Index b) {
     try {

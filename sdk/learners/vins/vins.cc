@@ -1,0 +1,471 @@
+#include "learners/vins/vins.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "core/error.h"
+#include "learners/online.h"
+#include "nn/losses.h"
+
+namespace lfd {
+namespace {
+
+const char* kOwner = "learner 'vins'";
+const std::string kAlgo = "vins";
+
+std::vector<std::string> split_names(const std::string& s) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s + ",") {
+    if (c == ',') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else if (c != ' ') {
+      cur += c;
+    }
+  }
+  return out;
+}
+
+std::string field_list(const std::vector<ObsField>& fields) {
+  std::string s;
+  for (const auto& f : fields) s += (s.empty() ? "" : ", ") + f.name;
+  return s.empty() ? "(none)" : s;
+}
+
+// Ascending, unique observation coordinates of the named fields; `def` when
+// the key is empty.
+std::vector<uint32_t> coords_of(const std::string& key, const std::string& names,
+                                const std::vector<ObsField>& fields,
+                                const std::vector<uint32_t>& def) {
+  const std::vector<std::string> list = split_names(names);
+  if (list.empty()) return def;
+  std::set<uint32_t> out;
+  for (const auto& n : list) {
+    const int f = find_field(fields, n);
+    if (f < 0)
+      fail(LFD_E_CONFIG, "%s: '%s' names field '%s', which the dataset does not have (fields: %s)",
+           kOwner, key.c_str(), n.c_str(), field_list(fields).c_str());
+    for (uint32_t j = 0; j < fields[f].size; ++j) out.insert(fields[f].offset + j);
+  }
+  return std::vector<uint32_t>(out.begin(), out.end());
+}
+
+std::vector<uint32_t> to_u32(const std::vector<int64_t>& v) {
+  std::vector<uint32_t> out;
+  for (int64_t x : v) out.push_back(static_cast<uint32_t>(x));
+  return out;
+}
+
+std::vector<float> to_floats(const nn::Vector& v) {
+  return std::vector<float>(v.data(), v.data() + v.size());
+}
+
+void restore_params(const NetworkData& d, nn::Mlp* net, const char* what) {
+  nn::Mlp r = nn::Mlp::from_data(d);
+  if (r.num_params() != net->num_params())
+    fail(LFD_E_FORMAT, "vins checkpoint network '%s' has %zu parameters, config implies %zu", what,
+         r.num_params(), net->num_params());
+  net->params() = r.params();
+}
+
+void restore_adam(const LearnerState& st, const std::string& key, uint64_t t, nn::Adam* adam) {
+  const auto& m = state_floats(st, key + "_m", kAlgo);
+  const auto& v = state_floats(st, key + "_v", kAlgo);
+  if (m.size() != adam->size() || v.size() != adam->size())
+    fail(LFD_E_FORMAT, "vins checkpoint '%s' Adam state has the wrong size", key.c_str());
+  adam->restore(Eigen::Map<const nn::Vector>(m.data(), static_cast<Eigen::Index>(m.size())),
+                Eigen::Map<const nn::Vector>(v.data(), static_cast<Eigen::Index>(v.size())), t);
+}
+
+}  // namespace
+
+void vins_td_targets(const nn::Mlp& v_bar, const nn::Matrix& next_v, const float* rew,
+                     const uint8_t* terminal, nn::Vector* out) {
+  nn::Matrix vb;
+  v_bar.infer_batch(next_v, vb);
+  out->resize(next_v.cols());
+  for (Eigen::Index i = 0; i < next_v.cols(); ++i)
+    (*out)[i] = rew[i] + (terminal[i] ? 0.0f : vb(0, i));
+}
+
+void vins_ns_targets(const nn::Mlp& v_bar, const nn::Matrix& s_v, const nn::Matrix& s_tilde_v,
+                     float lambda, nn::Vector* out) {
+  nn::Matrix vb;
+  v_bar.infer_batch(s_v, vb);
+  out->resize(s_v.cols());
+  for (Eigen::Index i = 0; i < s_v.cols(); ++i)
+    (*out)[i] = vb(0, i) - lambda * (s_v.col(i) - s_tilde_v.col(i)).norm();
+}
+
+VinsLearner::VinsLearner(const Config& cfg) {
+  ConfigReader r(cfg, kOwner);
+  mu_ = r.get_double("mu", 1.0, 0.0, 1e6);
+  lambda_ = r.get_double("ns_lambda", 10.0, 0.0, 1e6);
+  rho_ = r.get_double("rho", 0.1, 0.0, 1e6);
+  shoot_.k = static_cast<uint32_t>(r.get_int("k", 64, 1, 1 << 16));
+  shoot_.alpha = static_cast<float>(r.get_double("alpha", 0.5, 0.0, 1e6));
+  tau_ = r.get_double("tau", 0.005, 0.0, 1.0);
+  batch_size_ = static_cast<uint32_t>(r.get_int("batch_size", 256, 1, 1 << 20));
+  max_steps_ = static_cast<uint64_t>(r.get_int("steps", 20000, 0, int64_t{1} << 40));
+  adam_opt_.lr = static_cast<float>(r.get_double("lr", 3e-4, 1e-8, 1.0));
+  seed_ = static_cast<uint64_t>(r.get_int("seed", 0, 0, int64_t{1} << 52));
+  shoot_.seed = seed_;
+  shoot_.zero_base = r.get_choice("option", "bc", {"bc", "zero"}) == "zero";
+  augment_ = r.get_bool("augment", true);
+  value_fields_ = r.get_string("value_fields", "");
+  model_fields_ = r.get_string("model_fields", "");
+  perturb_fields_ = r.get_string("perturb_fields", "");
+  value_hidden_ = to_u32(r.get_int_list("value_hidden", {256}, 1, 8192));
+  model_hidden_ = to_u32(r.get_int_list("model_hidden", {500, 500}, 1, 8192));
+  // bc_<key> goes to the internal BcLearner as <key> (it validates them).
+  bc_cfg_ = {{"hidden", "256,256,256"},
+             {"activation", "relu"},
+             {"loss", "mse"},
+             {"seed", std::to_string(seed_)}};
+  for (const auto& kv : cfg)
+    if (kv.first.rfind("bc_", 0) == 0 && kv.first.size() > 3)
+      bc_cfg_[kv.first.substr(3)] = r.get_string(kv.first, "");
+  r.finish();
+  resolved_ = r.resolved();
+  bc_ = std::make_unique<BcLearner>(bc_cfg_);
+  rng_.seed_with(seed_);
+}
+
+void VinsLearner::add_demonstrations(const Dataset& ds) {
+  if (!ds.action_space().is_discrete()) {
+    Learner::add_demonstrations(ds);
+  } else {
+    fail(LFD_E_CONFIG, "%s needs box actions; the dataset holds %s", kOwner,
+         ds.action_space().describe().c_str());
+  }
+  try {
+    resolve_fields();
+    bc_->add_demonstrations(ds);
+  } catch (...) {
+    demos_.pop_back();
+    throw;
+  }
+}
+
+void VinsLearner::resolve_fields() {
+  const Dataset& first = demos_.front();
+  const std::vector<ObsField>& fields = first.fields();
+  std::vector<uint32_t> all(first.obs_dim());
+  for (uint32_t i = 0; i < first.obs_dim(); ++i) all[i] = i;
+  const std::vector<uint32_t> model = coords_of("model_fields", model_fields_, fields, all);
+  const std::vector<uint32_t> value = coords_of("value_fields", value_fields_, fields, model);
+  const std::vector<uint32_t> perturb = coords_of("perturb_fields", perturb_fields_, fields, value);
+  auto subset = [](const std::vector<uint32_t>& a, const std::vector<uint32_t>& b) {
+    return std::includes(b.begin(), b.end(), a.begin(), a.end());
+  };
+  if (!subset(value, model))
+    fail(LFD_E_CONFIG,
+         "%s: value_fields '%s' must be a subset of model_fields '%s' (the value is evaluated "
+         "on the model's prediction)",
+         kOwner, value_fields_.c_str(), model_fields_.empty() ? "(all)" : model_fields_.c_str());
+  if (!subset(perturb, value))
+    fail(LFD_E_CONFIG,
+         "%s: perturb_fields '%s' must be a subset of value_fields '%s' (only what the value "
+         "sees can be perturbed)",
+         kOwner, perturb_fields_.c_str(),
+         value_fields_.empty() ? "(model_fields)" : value_fields_.c_str());
+  shoot_.model_idx = model;
+  value_idx_ = value;
+  perturb_idx_ = perturb;
+  shoot_.value_pos.clear();
+  for (uint32_t c : value)
+    shoot_.value_pos.push_back(
+        static_cast<uint32_t>(std::lower_bound(model.begin(), model.end(), c) - model.begin()));
+  perturb_in_value_.clear();
+  for (uint32_t c : perturb)
+    perturb_in_value_.push_back(
+        static_cast<uint32_t>(std::lower_bound(value.begin(), value.end(), c) - value.begin()));
+}
+
+void VinsLearner::prepare() {
+  if (prepared_) return;
+  if (demos_.empty())
+    fail(LFD_E_STATE, "%s has no demonstrations; call lfd_learner_add_demonstrations first",
+         kOwner);
+  resolve_fields();
+  data_ = Transitions::from(demos_);
+  if (data_.size() == 0) fail(LFD_E_STATE, "%s: the demonstrations hold no transition", kOwner);
+  act_dim_ = data_.act_dim;
+  // Sigma: per-coordinate variance of the demonstration states.
+  perturb_std_.clear();
+  const double n = static_cast<double>(data_.obs.cols());
+  for (uint32_t c : perturb_idx_) {
+    double s = 0, s2 = 0;
+    for (Eigen::Index i = 0; i < data_.obs.cols(); ++i) {
+      const double x = data_.obs(c, i);
+      s += x;
+      s2 += x * x;
+    }
+    const double var = std::max(0.0, s2 / n - (s / n) * (s / n));
+    perturb_std_.push_back(static_cast<float>(std::sqrt(rho_ * var)));
+  }
+  const uint32_t dm = static_cast<uint32_t>(shoot_.model_idx.size());
+  const uint32_t dv = static_cast<uint32_t>(value_idx_.size());
+  rng_.seed_with(seed_ ^ 0x5649'4E53'0000'0001ull);
+  nn::MlpSpec vs;
+  vs.input_dim = dv;
+  vs.hidden = value_hidden_;
+  vs.output_dim = 1;
+  vs.activation = Activation::kRelu;
+  vs.layer_norm = true;
+  v_ = nn::Mlp(vs, rng_);
+  v_bar_ = v_;
+  nn::MlpSpec ms;
+  ms.input_dim = dm + act_dim_;
+  ms.hidden = model_hidden_;
+  ms.output_dim = dm;
+  ms.activation = Activation::kRelu;
+  ms.output_init_scale = 0.1f;
+  m_ = nn::Mlp(ms, rng_);
+  adam_v_ = nn::Adam(v_.num_params(), adam_opt_);
+  adam_m_ = nn::Adam(m_.num_params(), adam_opt_);
+  prepared_ = true;
+}
+
+nn::Vector VinsLearner::value_of(const nn::Matrix& obs) const {
+  if (!prepared_) fail(LFD_E_STATE, "%s has not been trained yet", kOwner);
+  nn::Matrix x(static_cast<Eigen::Index>(value_idx_.size()), obs.cols()), y;
+  for (Eigen::Index i = 0; i < obs.cols(); ++i)
+    for (size_t j = 0; j < value_idx_.size(); ++j)
+      x(static_cast<Eigen::Index>(j), i) = obs(value_idx_[j], i);
+  v_.infer_batch(x, y);
+  return y.row(0).transpose();
+}
+
+void VinsLearner::step() {
+  const Eigen::Index b = batch_size_;
+  const Eigen::Index dv = static_cast<Eigen::Index>(value_idx_.size());
+  const Eigen::Index dm = static_cast<Eigen::Index>(shoot_.model_idx.size());
+  const Eigen::Index ntd = augment_ ? 2 * b : b;
+  idx_.resize(b);
+  for (auto& i : idx_) i = static_cast<uint32_t>(rng_.uniform_int(data_.size()));
+
+  // Value inputs: [TD states (originals, then interpolated) | negative samples].
+  xv_.resize(dv, ntd + b);
+  next_v_.resize(dv, ntd);
+  sv_.resize(dv, b);
+  rew_.resize(ntd);
+  term_.resize(ntd);
+  for (Eigen::Index i = 0; i < b; ++i) {
+    const uint32_t t = idx_[i];
+    for (Eigen::Index j = 0; j < dv; ++j) {
+      xv_(j, i) = data_.obs(value_idx_[j], t);
+      next_v_(j, i) = data_.next_obs(value_idx_[j], t);
+    }
+    rew_[i] = data_.rew[t];
+    term_[i] = data_.terminal[t];
+    if (augment_) {
+      // (s + u (s' - s), a, u r, s'), u ~ U[0, 1].
+      const float u = static_cast<float>(rng_.uniform());
+      xv_.col(b + i) = xv_.col(i) + u * (next_v_.col(i) - xv_.col(i));
+      next_v_.col(b + i) = next_v_.col(i);
+      rew_[b + i] = u * rew_[i];
+      term_[b + i] = term_[i];
+    }
+    // s~ = s + N(0, rho Sigma) on the perturbed coordinates.
+    sv_.col(i) = xv_.col(i);
+    xv_.col(ntd + i) = xv_.col(i);
+    for (size_t q = 0; q < perturb_in_value_.size(); ++q)
+      xv_(perturb_in_value_[q], ntd + i) += perturb_std_[q] * static_cast<float>(rng_.normal());
+  }
+  vins_td_targets(v_bar_, next_v_, rew_.data(), term_.data(), &y_td_);
+  stv_ = xv_.rightCols(b);
+  vins_ns_targets(v_bar_, sv_, stv_, static_cast<float>(lambda_), &y_ns_);
+
+  // L = L_td + mu L_ns, both mean squared errors.
+  const nn::Matrix& v = v_.forward(xv_);
+  gv_.resize(1, ntd + b);
+  double ltd = 0, lns = 0;
+  for (Eigen::Index i = 0; i < ntd; ++i) {
+    const float e = v(0, i) - y_td_[i];
+    ltd += static_cast<double>(e) * e;
+    gv_(0, i) = 2.0f * e / static_cast<float>(ntd);
+  }
+  const float mu = static_cast<float>(mu_);
+  for (Eigen::Index i = 0; i < b; ++i) {
+    const float e = v(0, ntd + i) - y_ns_[i];
+    lns += static_cast<double>(e) * e;
+    gv_(0, ntd + i) = mu * 2.0f * e / static_cast<float>(b);
+  }
+  td_loss_ = ltd / static_cast<double>(ntd);
+  ns_loss_ = lns / static_cast<double>(b);
+  if (!std::isfinite(td_loss_) || !std::isfinite(ns_loss_))
+    fail(LFD_E_NUMERIC, "%s: value loss became %g (td) / %g (ns) at step %llu; try a lower 'lr'",
+         kOwner, td_loss_, ns_loss_, static_cast<unsigned long long>(steps_));
+  v_.zero_grad();
+  v_.backward(gv_);
+  adam_v_.step(v_.params(), v_.grads());
+
+  // Model: predicts s'_m - s_m from (s_m, a); loss mean ||M(s, a) - s'||_2.
+  xm_.resize(dm + act_dim_, b);
+  tm_.resize(dm, b);
+  for (Eigen::Index i = 0; i < b; ++i) {
+    const uint32_t t = idx_[i];
+    for (Eigen::Index j = 0; j < dm; ++j) {
+      const uint32_t c = shoot_.model_idx[j];
+      xm_(j, i) = data_.obs(c, t);
+      tm_(j, i) = data_.next_obs(c, t) - data_.obs(c, t);
+    }
+    for (uint32_t d = 0; d < act_dim_; ++d) xm_(dm + d, i) = data_.act(d, t);
+  }
+  const nn::Matrix& pm = m_.forward(xm_);
+  model_loss_ = nn::l2_norm_loss(pm, tm_, nullptr, &gm_);
+  if (!std::isfinite(model_loss_))
+    fail(LFD_E_NUMERIC, "%s: model loss became %g at step %llu; try a lower 'lr'", kOwner,
+         model_loss_, static_cast<unsigned long long>(steps_));
+  m_.zero_grad();
+  m_.backward(gm_);
+  adam_m_.step(m_.params(), m_.grads());
+
+  // phi_bar <- phi_bar + tau (phi - phi_bar).
+  const float tau = static_cast<float>(tau_);
+  v_bar_.params() += tau * (v_.params() - v_bar_.params());
+  ++steps_;
+}
+
+TrainReport VinsLearner::iterate(uint64_t budget_left, ProgressReporter& progress) {
+  if (demos_.empty())
+    fail(LFD_E_STATE, "%s has no demonstrations; call lfd_learner_add_demonstrations first",
+         kOwner);
+  started_ = true;
+  TrainReport report;
+  if (!bc_->finished()) {
+    // Stage 1: the BC policy (one epoch of the bc learner).
+    report = bc_->iterate(budget_left, progress);
+  } else {
+    prepare();
+    const uint64_t chunk = 1000;
+    uint64_t n = std::min<uint64_t>(chunk, max_steps_ - steps_);
+    if (budget_left > 0) n = std::min(n, budget_left);
+    for (uint64_t i = 0; i < n; ++i) {
+      step();
+      progress.report(steps_done(), td_loss_ + mu_ * ns_loss_, model_loss_);
+    }
+    ++iteration_;
+    report.loss = td_loss_ + mu_ * ns_loss_;
+    report.validation_loss = model_loss_;
+  }
+  report.finished = finished();
+  report.iteration = iteration_;
+  report.steps = steps_done();
+  report.elapsed_seconds = progress.elapsed();
+  return report;
+}
+
+PolicySnapshot VinsLearner::export_policy() const {
+  if (!prepared_ || steps_ == 0)
+    fail(LFD_E_STATE, "%s has not been trained yet; call lfd_learner_train first", kOwner);
+  register_vins_shoot();
+  PolicySnapshot s = bc_->export_policy();  // "pi" with its normalizer
+  s.algorithm = kAlgo;
+  s.networks.push_back(v_.to_data("value"));
+  s.networks.push_back(m_.to_data("model"));
+  s.act_kind = LFD_ACT_PROCEDURE;
+  s.procedure = kVinsShootProcedure;
+  s.procedure_params.clear();
+  shoot_.to_params(&s.procedure_params);
+  s.metadata["bc_config"] = s.metadata["config"];
+  s.metadata["config"] = config_to_text(resolved_);
+  s.metadata["train_steps"] = std::to_string(steps_done());
+  s.metadata["bc_train_steps"] = std::to_string(bc_->steps_done());
+  return s;
+}
+
+LearnerState VinsLearner::save_state() const {
+  LearnerState st;
+  st.algorithm = kAlgo;
+  st.config = resolved_;
+  st.datasets = demos_;
+  // The internal BC learner's state, its entries prefixed "bc.".
+  const LearnerState b = bc_->save_state();
+  for (const auto& kv : b.u64s) st.u64s["bc." + kv.first] = kv.second;
+  for (const auto& kv : b.floats) st.floats["bc." + kv.first] = kv.second;
+  for (const auto& kv : b.doubles) st.doubles["bc." + kv.first] = kv.second;
+  for (const auto& kv : b.strings) st.strings["bc." + kv.first] = kv.second;
+  for (NetworkData nd : b.networks) {
+    nd.name = "bc." + nd.name;
+    st.networks.push_back(std::move(nd));
+  }
+  st.u64s["prepared"] = {prepared_ ? 1u : 0u};
+  if (!prepared_) return st;
+  st.networks.push_back(v_.to_data("value"));
+  st.networks.push_back(v_bar_.to_data("value_target"));
+  st.networks.push_back(m_.to_data("model"));
+  st.floats["adam_value_m"] = to_floats(adam_v_.m());
+  st.floats["adam_value_v"] = to_floats(adam_v_.v());
+  st.floats["adam_model_m"] = to_floats(adam_m_.m());
+  st.floats["adam_model_v"] = to_floats(adam_m_.v());
+  st.u64s["counters"] = {steps_, iteration_, adam_v_.t(), adam_m_.t()};
+  save_rng(rng_, "rng", &st);
+  save_double(td_loss_, "td_loss", &st);
+  save_double(ns_loss_, "ns_loss", &st);
+  save_double(model_loss_, "model_loss", &st);
+  return st;
+}
+
+void VinsLearner::load_state(const LearnerState& st) {
+  LearnerState b;
+  b.algorithm = "bc";
+  b.config = bc_cfg_;
+  b.datasets = st.datasets;
+  auto unprefix = [](const std::string& k, std::string* out) {
+    if (k.rfind("bc.", 0) != 0) return false;
+    *out = k.substr(3);
+    return true;
+  };
+  std::string k;
+  for (const auto& kv : st.u64s)
+    if (unprefix(kv.first, &k)) b.u64s[k] = kv.second;
+  for (const auto& kv : st.floats)
+    if (unprefix(kv.first, &k)) b.floats[k] = kv.second;
+  for (const auto& kv : st.doubles)
+    if (unprefix(kv.first, &k)) b.doubles[k] = kv.second;
+  for (const auto& kv : st.strings)
+    if (unprefix(kv.first, &k)) b.strings[k] = kv.second;
+  const NetworkData *value = nullptr, *target = nullptr, *model = nullptr;
+  for (const auto& nd : st.networks) {
+    if (unprefix(nd.name, &k)) {
+      b.networks.push_back(nd);
+      b.networks.back().name = k;
+    } else if (nd.name == "value") {
+      value = &nd;
+    } else if (nd.name == "value_target") {
+      target = &nd;
+    } else if (nd.name == "model") {
+      model = &nd;
+    }
+  }
+  bc_ = std::make_unique<BcLearner>(bc_cfg_);
+  bc_->load_state(b);
+  demos_ = st.datasets;
+  prepared_ = false;
+  started_ = bc_->steps_done() > 0;
+  if (demos_.empty()) return;
+  resolve_fields();
+  if (state_u64s(st, "prepared", 1, kAlgo)[0] == 0) return;
+  started_ = true;
+  prepare();
+  if (!value || !target || !model)
+    fail(LFD_E_FORMAT, "vins checkpoint lacks the networks value, value_target and model");
+  restore_params(*value, &v_, "value");
+  restore_params(*target, &v_bar_, "value_target");
+  restore_params(*model, &m_, "model");
+  const auto& c = state_u64s(st, "counters", 4, kAlgo);
+  steps_ = c[0];
+  iteration_ = c[1];
+  restore_adam(st, "adam_value", c[2], &adam_v_);
+  restore_adam(st, "adam_model", c[3], &adam_m_);
+  rng_.set_state(load_rng(st, "rng", kAlgo));
+  td_loss_ = load_double(st, "td_loss", kAlgo);
+  ns_loss_ = load_double(st, "ns_loss", kAlgo);
+  model_loss_ = load_double(st, "model_loss", kAlgo);
+}
+
+}  // namespace lfd
