@@ -234,4 +234,53 @@ TrainReport finish_iteration(CurveRecorder& curve, const Env& env, const CurveRo
   return report;
 }
 
+void ActorCriticLearner::read_shared_config(ConfigReader& r, bool normalize_reward_default,
+                                            uint64_t rng_salt,
+                                            std::vector<std::string> curve_columns) {
+  set_ = read_online_settings(r, normalize_reward_default);
+  r.finish();
+  check_online_settings(set_, owner_);
+  resolved_ = r.resolved();
+  rng_.seed_with(set_.seed ^ rng_salt);
+  curve_columns_ = std::move(curve_columns);
+  curve_ = new_curve();
+}
+
+void ActorCriticLearner::set_env(Env* env) {
+  check_env_fits(env, prepared_, shape_, owner_);
+  env_ = env;
+  envs_.set_target(env);
+}
+
+bool ActorCriticLearner::prepare_model() {
+  if (prepared_) return false;
+  shape_ = EnvShape::of(env_->spec());
+  rl::ActorCriticSpec net = set_.net;
+  net.obs_dim = shape_.obs_dim;
+  net.act_space = shape_.act_space;
+  Rng init(set_.seed);
+  ac_ = rl::ActorCritic(net, init);
+  collector_ = rl::Collector(set_.collector, shape_.obs_dim, set_.num_envs, shape_.state_dim);
+  prepared_ = true;
+  return true;
+}
+
+VecEnv& ActorCriticLearner::begin_iteration() {
+  if (env_ == nullptr)
+    fail(LFD_E_STATE, "%s is online; call lfd_learner_set_env first", owner_);
+  prepare();
+  VecEnv& vec = envs_.bind(env_, set_.num_envs, set_.num_threads, shape_, owner_);
+  started_ = true;
+  curve_.resume_clock();
+  return vec;
+}
+
+PolicySnapshot ActorCriticLearner::export_policy() const {
+  if (!trained())
+    fail(LFD_E_STATE, "%s has not been trained yet; call lfd_learner_train first", owner_);
+  return online_snapshot(ac_, algorithm(),
+                         set_.collector.normalize_obs ? &collector_.obs_stats() : nullptr,
+                         resolved_, steps_, last_return_);
+}
+
 }  // namespace lfd

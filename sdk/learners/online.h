@@ -115,6 +115,66 @@ TrainReport finish_iteration(CurveRecorder& curve, const Env& env, const CurveRo
                              double loss, double last_return, bool finished,
                              ProgressReporter& progress);
 
+// The base of the actor-critic online learners (ppo, trpo): the state they
+// share (settings, model, collector, RNG, counters, curve, env copies) and
+// the overrides that are the same for all of them. A learner reads its own
+// keys, then calls read_shared_config; implements prepare() (calling
+// prepare_model() and building its optimizer when that returns true) and
+// iterate() (starting with begin_iteration()).
+class ActorCriticLearner : public Learner {
+ public:
+  bool online() const override { return true; }
+  void set_env(Env* env) override;
+  uint64_t steps_done() const override { return steps_; }
+  bool finished() const override { return steps_ >= set_.total_steps; }
+  uint64_t default_budget() const override { return set_.total_steps; }
+  bool trained() const override { return iteration_ > 0; }
+  PolicySnapshot export_policy() const override;
+
+  uint64_t iterations() const { return iteration_; }
+  uint32_t steps_per_iteration() const { return set_.num_envs * set_.collector.steps; }
+  // The model and the last rollout (normalized observations), e.g. for
+  // tests that measure a step independently.
+  const rl::ActorCritic& model() const { return ac_; }
+  const rl::RolloutBuffer& buffer() const { return buf_; }
+
+ protected:
+  // owner: "learner 'NAME'" for messages (a string literal).
+  explicit ActorCriticLearner(const char* owner) : owner_(owner) {}
+
+  // Reads the shared keys (read_online_settings), finishes r, checks the
+  // settings, keeps the resolved config, seeds the RNG with seed ^ rng_salt
+  // and sets up the curve with the learner's columns.
+  void read_shared_config(ConfigReader& r, bool normalize_reward_default, uint64_t rng_salt,
+                          std::vector<std::string> curve_columns);
+  // Builds once what the learner needs from env_ (before binding envs).
+  virtual void prepare() = 0;
+  // The first time: shape_, ac_ and collector_ from env_, prepared_ set;
+  // returns true then (the learner builds its optimizer), false afterwards.
+  bool prepare_model();
+  // The start of every iteration: LFD_E_STATE without an env, prepare(), the
+  // env copies bound, the curve's clock running. Returns the vector env.
+  VecEnv& begin_iteration();
+  // A new, empty recorder with this learner's curve settings (load_state).
+  CurveRecorder new_curve() const { return CurveRecorder(set_.curve, curve_columns_); }
+
+  const char* owner_;
+  Config resolved_;
+  OnlineSettings set_;
+  std::vector<std::string> curve_columns_;
+
+  bool prepared_ = false;
+  EnvShape shape_;
+  rl::ActorCritic ac_;
+  rl::Collector collector_;
+  Rng rng_;
+  uint64_t steps_ = 0, iteration_ = 0;
+  double last_return_ = NAN;
+  CurveRecorder curve_;
+  OnlineEnvs envs_;
+  rl::RolloutBuffer buf_;
+};
+
 }  // namespace lfd
 
 #endif  // LFD_SDK_LEARNERS_ONLINE_H_

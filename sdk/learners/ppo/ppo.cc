@@ -24,7 +24,7 @@ nn::Vector from_floats(const std::vector<float>& v) {
 
 }  // namespace
 
-PpoLearner::PpoLearner(const Config& cfg) {
+PpoLearner::PpoLearner(const Config& cfg) : ActorCriticLearner(kOwner) {
   ConfigReader r(cfg, kOwner);
   ppo_.epochs = static_cast<uint32_t>(r.get_int("epochs", 10, 1, 10000));
   ppo_.minibatch = static_cast<uint32_t>(r.get_int("minibatch_size", 64, 1, 1 << 24));
@@ -37,42 +37,17 @@ PpoLearner::PpoLearner(const Config& cfg) {
   ppo_.max_grad_norm = static_cast<float>(r.get_double("max_grad_norm", 0.5, 0.0, 1e6));
   ppo_.target_kl = static_cast<float>(r.get_double("target_kl", 0.0, 0.0, 10.0));
   ppo_.normalize_advantages = r.get_bool("normalize_advantages", true);
-  set_ = read_online_settings(r, /*normalize_reward_default=*/true);
-  r.finish();
-  check_online_settings(set_, kOwner);
-  resolved_ = r.resolved();
+  read_shared_config(r, /*normalize_reward_default=*/true, 0x5bd1e9955bd1e995ull, kCurveColumns);
   ppo_.lr = lr_;
-  rng_.seed_with(set_.seed ^ 0x5bd1e9955bd1e995ull);
-  curve_ = CurveRecorder(set_.curve, kCurveColumns);
-}
-
-void PpoLearner::set_env(Env* env) {
-  check_env_fits(env, prepared_, shape_, kOwner);
-  env_ = env;
-  envs_.set_target(env);
 }
 
 void PpoLearner::prepare() {
-  if (prepared_) return;
-  shape_ = EnvShape::of(env_->spec());
-  rl::ActorCriticSpec net = set_.net;
-  net.obs_dim = shape_.obs_dim;
-  net.act_space = shape_.act_space;
-  Rng init(set_.seed);
-  ac_ = rl::ActorCritic(net, init);
-  updater_ = rl::PpoUpdater(ppo_, ac_.num_params());
-  collector_ = rl::Collector(set_.collector, shape_.obs_dim, set_.num_envs, shape_.state_dim);
-  prepared_ = true;
+  if (prepare_model()) updater_ = rl::PpoUpdater(ppo_, ac_.num_params());
 }
 
 TrainReport PpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress) {
   (void)budget_left;  // an iteration is always one whole rollout (resume points)
-  if (env_ == nullptr)
-    fail(LFD_E_STATE, "%s is online; call lfd_learner_set_env first", kOwner);
-  prepare();
-  VecEnv& vec = envs_.bind(env_, set_.num_envs, set_.num_threads, shape_, kOwner);
-  started_ = true;
-  curve_.resume_clock();
+  VecEnv& vec = begin_iteration();
 
   // A failed rollout or update changes nothing.
   const rl::Collector col_before = collector_;
@@ -105,14 +80,6 @@ TrainReport PpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress
   const double loss = last_stats_.policy_loss + ppo_.vf_coef * last_stats_.value_loss;
   return finish_iteration(curve_, *env_, row, [this] { return export_policy(); }, iteration_,
                           loss, last_return_, finished(), progress);
-}
-
-PolicySnapshot PpoLearner::export_policy() const {
-  if (!trained())
-    fail(LFD_E_STATE, "%s has not been trained yet; call lfd_learner_train first", kOwner);
-  return online_snapshot(ac_, "ppo",
-                         set_.collector.normalize_obs ? &collector_.obs_stats() : nullptr,
-                         resolved_, steps_, last_return_);
 }
 
 LearnerState PpoLearner::save_state() const {
@@ -148,7 +115,7 @@ void PpoLearner::load_state(const LearnerState& st) {
   col.load(st, "collector.");
   const std::array<uint64_t, 6> rs = load_rng(st, "rng", "ppo");
   const double last_return = load_double(st, "last_return", "ppo");
-  CurveRecorder curve(set_.curve, kCurveColumns);
+  CurveRecorder curve = new_curve();
   if (curve.enabled()) curve.load(st, "curve.");
 
   // Everything checked: commit.

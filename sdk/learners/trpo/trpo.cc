@@ -26,7 +26,7 @@ const std::vector<std::string> kCurveColumns = {"surrogate", "expected_improveme
 
 }  // namespace
 
-TrpoLearner::TrpoLearner(const Config& cfg) {
+TrpoLearner::TrpoLearner(const Config& cfg) : ActorCriticLearner(kOwner) {
   ConfigReader r(cfg, kOwner);
   step_.max_kl = r.get_double("max_kl", 0.01, 1e-8, 10.0);
   step_.damping = static_cast<float>(r.get_double("damping", 0.01, 0.0, 1e3));
@@ -45,35 +45,16 @@ TrpoLearner::TrpoLearner(const Config& cfg) {
   critic_.epochs = static_cast<uint32_t>(r.get_int("critic_epochs", 5, 1, 10000));
   critic_.minibatch = static_cast<uint32_t>(r.get_int("critic_minibatch", 64, 1, 1 << 24));
   normalize_advantages_ = r.get_bool("normalize_advantages", false);
-  set_ = read_online_settings(r, /*normalize_reward_default=*/false);
-  r.finish();
-  check_online_settings(set_, kOwner);
-  resolved_ = r.resolved();
-  rng_.seed_with(set_.seed ^ 0x7a3c19e5d2b4f681ull);
-  curve_ = CurveRecorder(set_.curve, kCurveColumns);
-}
-
-void TrpoLearner::set_env(Env* env) {
-  check_env_fits(env, prepared_, shape_, kOwner);
-  env_ = env;
-  envs_.set_target(env);
+  read_shared_config(r, /*normalize_reward_default=*/false, 0x7a3c19e5d2b4f681ull,
+                     kCurveColumns);
 }
 
 void TrpoLearner::prepare() {
-  if (prepared_) return;
-  shape_ = EnvShape::of(env_->spec());
-  rl::ActorCriticSpec net = set_.net;
-  net.obs_dim = shape_.obs_dim;
-  net.act_space = shape_.act_space;
-  Rng init(set_.seed);
-  ac_ = rl::ActorCritic(net, init);
-  if (critic_.method == rl::CriticMethod::kAdam) {
+  if (prepare_model() && critic_.method == rl::CriticMethod::kAdam) {
     nn::Adam::Options ao;
     ao.lr = critic_.lr;
     critic_adam_ = nn::Adam(ac_.vf().num_params(), ao);
   }
-  collector_ = rl::Collector(set_.collector, shape_.obs_dim, set_.num_envs, shape_.state_dim);
-  prepared_ = true;
 }
 
 rl::PolicyRef TrpoLearner::policy_ref() {
@@ -92,12 +73,7 @@ rl::PolicyRef TrpoLearner::policy_ref() {
 
 TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress) {
   (void)budget_left;  // an iteration is always one whole rollout (resume points)
-  if (env_ == nullptr)
-    fail(LFD_E_STATE, "%s is online; call lfd_learner_set_env first", kOwner);
-  prepare();
-  VecEnv& vec = envs_.bind(env_, set_.num_envs, set_.num_threads, shape_, kOwner);
-  started_ = true;
-  curve_.resume_clock();
+  VecEnv& vec = begin_iteration();
 
   // A failed rollout or update changes nothing.
   const rl::Collector col_before = collector_;
@@ -158,14 +134,6 @@ TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progres
                           stats.critic.mse_after, last_return_, finished(), progress);
 }
 
-PolicySnapshot TrpoLearner::export_policy() const {
-  if (!trained())
-    fail(LFD_E_STATE, "%s has not been trained yet; call lfd_learner_train first", kOwner);
-  return online_snapshot(ac_, "trpo",
-                         set_.collector.normalize_obs ? &collector_.obs_stats() : nullptr,
-                         resolved_, steps_, last_return_);
-}
-
 LearnerState TrpoLearner::save_state() const {
   LearnerState st;
   st.algorithm = "trpo";
@@ -205,7 +173,7 @@ void TrpoLearner::load_state(const LearnerState& st) {
   }
   rl::Collector col(set_.collector, shape.obs_dim, set_.num_envs, shape.state_dim);
   col.load(st, "collector.");
-  CurveRecorder curve(set_.curve, kCurveColumns);
+  CurveRecorder curve = new_curve();
   if (curve.enabled()) curve.load(st, "curve.");
   const std::array<uint64_t, 6> rs = load_rng(st, "rng", "trpo");
   const double last_return = load_double(st, "last_return", "trpo");
