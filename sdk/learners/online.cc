@@ -4,6 +4,8 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "data/dataset_io.h"
+#include "data/transitions.h"
 
 namespace lfd {
 
@@ -29,6 +31,7 @@ OnlineSettings read_online_settings(ConfigReader& r, bool normalize_reward_defau
   s.total_steps = static_cast<uint64_t>(r.get_int("steps", 1000000, 1, int64_t{1} << 50));
   s.seed = static_cast<uint64_t>(r.get_int("seed", 0, 0, INT64_MAX));
   s.curve = read_curve_options(r);
+  s.bc_init = read_bc_init_options(r);
   s.collector.gamma = s.gamma;
   s.collector.seed = s.seed;
   return s;
@@ -190,6 +193,21 @@ double load_double(const LearnerState& st, const std::string& key, const std::st
   return v;
 }
 
+void seed_obs_stats(rl::Collector* col, const nn::Matrix& obs) {
+  // The collector keeps its statistics to itself; its checkpoint entries are
+  // the exact state, so go through them rather than widen its interface.
+  LearnerState st;
+  col->save(&st, "");
+  RunningNormalizer os;
+  os.set_state(st.doubles["obs_stats"]);
+  if (static_cast<Eigen::Index>(os.dim()) != obs.rows())
+    fail(LFD_E_DIMENSION, "seed_obs_stats: observations have %lld values, the collector %u",
+         static_cast<long long>(obs.rows()), os.dim());
+  os.update(obs.data(), static_cast<uint64_t>(obs.cols()));  // columns are the rows it wants
+  st.doubles["obs_stats"] = os.state();
+  col->load(st, "");
+}
+
 void summarize_episodes(const rl::RolloutEpisodes& eps, double* last_return, CurveRow* row) {
   if (eps.returns.empty()) return;
   double sum = 0;
@@ -254,15 +272,70 @@ void ActorCriticLearner::set_env(Env* env) {
 
 bool ActorCriticLearner::prepare_model() {
   if (prepared_) return false;
-  shape_ = EnvShape::of(env_->spec());
+  const EnvShape shape = EnvShape::of(env_->spec());
+  const bool bc = set_.bc_init.steps > 0;
+  if (bc)
+    check_bc_init_demos(demos_, shape.obs_dim, shape.act_space, env_->spec().name, owner_);
   rl::ActorCriticSpec net = set_.net;
-  net.obs_dim = shape_.obs_dim;
-  net.act_space = shape_.act_space;
+  net.obs_dim = shape.obs_dim;
+  net.act_space = shape.act_space;
   Rng init(set_.seed);
-  ac_ = rl::ActorCritic(net, init);
-  collector_ = rl::Collector(set_.collector, shape_.obs_dim, set_.num_envs, shape_.state_dim);
+  rl::ActorCritic ac(net, init);
+  rl::Collector col(set_.collector, shape.obs_dim, set_.num_envs, shape.state_dim);
+  BcInitStats stats;
+  std::string digest;
+  if (bc) {
+    const Transitions t = Transitions::from(demos_);
+    // The cloned policy sees its inputs normalized as the rollouts will
+    // normalize them: by statistics that start from the demonstrations.
+    if (set_.collector.normalize_obs) seed_obs_stats(&col, t.obs);
+    const BcInitData d = bc_init_data(t, shape.act_space,
+                                      set_.collector.normalize_obs ? &col.obs_stats() : nullptr);
+    stats = bc_init_train(set_.bc_init, d, set_.seed, &ac, owner_);
+    for (const Dataset& ds : demos_) digest += (digest.empty() ? "" : ",") + dataset_digest(ds);
+  }
+  shape_ = shape;
+  ac_ = std::move(ac);
+  collector_ = std::move(col);
+  bc_init_ = stats;
+  bc_init_digest_ = digest;
   prepared_ = true;
   return true;
+}
+
+void ActorCriticLearner::save_bc_init(LearnerState* st) const {
+  if (set_.bc_init.steps == 0) return;
+  if (!prepared_) {
+    st->datasets = demos_;
+    return;
+  }
+  if (!bc_init_.done) return;
+  uint64_t before, after;
+  std::memcpy(&before, &bc_init_.loss_before, sizeof before);
+  std::memcpy(&after, &bc_init_.loss_after, sizeof after);
+  st->u64s["bc_init"] = {bc_init_.steps, bc_init_.transitions, before, after};
+  st->strings["bc_init.digest"] = bc_init_digest_;
+}
+
+void ActorCriticLearner::load_bc_init(const LearnerState& st, const std::string& algorithm) {
+  BcInitStats stats;
+  std::string digest;
+  if (st.u64s.count("bc_init")) {
+    const auto& v = state_u64s(st, "bc_init", 4, algorithm);
+    stats.done = true;
+    stats.steps = v[0];
+    stats.transitions = v[1];
+    std::memcpy(&stats.loss_before, &v[2], sizeof stats.loss_before);
+    std::memcpy(&stats.loss_after, &v[3], sizeof stats.loss_after);
+    auto it = st.strings.find("bc_init.digest");
+    if (it == st.strings.end())
+      fail(LFD_E_FORMAT, "%s checkpoint lacks 'bc_init.digest'", algorithm.c_str());
+    digest = it->second;
+  }
+  // Demonstrations are stored only while they are still to be cloned.
+  if (!st.datasets.empty()) demos_ = st.datasets;
+  bc_init_ = stats;
+  bc_init_digest_ = digest;
 }
 
 VecEnv& ActorCriticLearner::begin_iteration() {
@@ -278,9 +351,15 @@ VecEnv& ActorCriticLearner::begin_iteration() {
 PolicySnapshot ActorCriticLearner::export_policy() const {
   if (!trained())
     fail(LFD_E_STATE, "%s has not been trained yet; call lfd_learner_train first", owner_);
-  return online_snapshot(ac_, algorithm(),
-                         set_.collector.normalize_obs ? &collector_.obs_stats() : nullptr,
-                         resolved_, steps_, last_return_);
+  PolicySnapshot s = online_snapshot(
+      ac_, algorithm(), set_.collector.normalize_obs ? &collector_.obs_stats() : nullptr,
+      resolved_, steps_, last_return_);
+  if (bc_init_.done) {
+    s.metadata["dataset_digest"] = bc_init_digest_;
+    s.metadata["bc_init_loss"] = strformat("%.6g", bc_init_.loss_after);
+    s.metadata["bc_init_transitions"] = std::to_string(bc_init_.transitions);
+  }
+  return s;
 }
 
 }  // namespace lfd

@@ -17,6 +17,7 @@
 #include "data/checkpoint.h"
 #include "env/vec_env.h"
 #include "core/progress.h"
+#include "learners/bc_init.h"
 #include "learners/curve.h"
 #include "learners/learner.h"
 #include "rl/actor_critic.h"
@@ -33,12 +34,13 @@ struct OnlineSettings {
   uint64_t total_steps = 1000000;
   uint64_t seed = 0;
   CurveOptions curve;
+  BcInitOptions bc_init;            // steps 0 = no initialization from demonstrations
 };
 
 // Reads num_envs, num_threads, steps_per_rollout, gamma, lambda, hidden,
 // activation, log_std_init, ortho_init, normalize_obs, normalize_reward
-// (default `normalize_reward_default`), obs_clip, reward_clip, steps, seed
-// and the curve keys (docs/learners/ppo.md lists them). Call after the
+// (default `normalize_reward_default`), obs_clip, reward_clip, steps, seed,
+// the curve keys and the bc_init keys (docs/learners/ppo.md lists them). Call after the
 // learner's own keys and before r.finish(); then check_online_settings.
 OnlineSettings read_online_settings(ConfigReader& r, bool normalize_reward_default);
 // LFD_E_CONFIG when num_threads > num_envs.
@@ -95,6 +97,11 @@ std::array<uint64_t, 6> load_rng(const LearnerState& st, const std::string& key,
 void save_double(double v, const std::string& key, LearnerState* st);
 double load_double(const LearnerState& st, const std::string& key, const std::string& algorithm);
 
+// Adds the raw observations `obs` (obs_dim x N) to the collector's
+// observation statistics, as if the policy had seen them (bc_init seeds the
+// normalizer with the demonstrations this way).
+void seed_obs_stats(rl::Collector* col, const nn::Matrix& obs);
+
 // The episodes a rollout ended: their mean raw return into *last_return
 // (unchanged when none ended) and the curve row's train_return /
 // train_success (NaN when none).
@@ -137,6 +144,9 @@ class ActorCriticLearner : public Learner {
   // tests that measure a step independently.
   const rl::ActorCritic& model() const { return ac_; }
   const rl::RolloutBuffer& buffer() const { return buf_; }
+  const RunningNormalizer& obs_stats() const { return collector_.obs_stats(); }
+  // What the initialization from demonstrations did (done false without it).
+  const BcInitStats& bc_init_stats() const { return bc_init_; }
 
  protected:
   // owner: "learner 'NAME'" for messages (a string literal).
@@ -149,9 +159,22 @@ class ActorCriticLearner : public Learner {
                           std::vector<std::string> curve_columns);
   // Builds once what the learner needs from env_ (before binding envs).
   virtual void prepare() = 0;
-  // The first time: shape_, ac_ and collector_ from env_, prepared_ set;
-  // returns true then (the learner builds its optimizer), false afterwards.
+  // The first time: shape_, ac_ and collector_ from env_, then, with
+  // bc_init_steps > 0, the observation statistics seeded with the
+  // demonstrations and the policy cloned from them (bc_init.h); prepared_
+  // set. Returns true then (the learner builds its optimizer), false
+  // afterwards. Throws (and prepares nothing) when the demonstrations are
+  // missing or do not fit the env.
   bool prepare_model();
+  // Checkpoint entries of the initialization: with bc_init on and the model
+  // not prepared yet, the demonstrations (so a checkpoint taken before the
+  // first iteration still initializes after a resume); once it ran, its
+  // stats ("bc_init" u64s, "bc_init.digest" string). Nothing with bc_init off.
+  void save_bc_init(LearnerState* st) const;
+  // Restores what save_bc_init stored (the demonstrations replace demos_).
+  // LFD_E_FORMAT (naming `algorithm`) for malformed entries, before changing
+  // anything; call it after the learner's other checks.
+  void load_bc_init(const LearnerState& st, const std::string& algorithm);
   // The start of every iteration: LFD_E_STATE without an env, prepare(), the
   // env copies bound, the curve's clock running. Returns the vector env.
   VecEnv& begin_iteration();
@@ -170,6 +193,8 @@ class ActorCriticLearner : public Learner {
   Rng rng_;
   uint64_t steps_ = 0, iteration_ = 0;
   double last_return_ = NAN;
+  BcInitStats bc_init_;
+  std::string bc_init_digest_;  // dataset digests of the cloned demonstrations
   CurveRecorder curve_;
   OnlineEnvs envs_;
   rl::RolloutBuffer buf_;

@@ -87,6 +87,7 @@ LearnerState PpoLearner::save_state() const {
   st.algorithm = "ppo";
   st.config = resolved_;
   st.u64s["prepared"] = {prepared_ ? 1u : 0u};
+  save_bc_init(&st);
   if (!prepared_) return st;
   save_model(ac_, shape_, &st);
   st.floats["adam_m"] = to_floats(updater_.adam().m());
@@ -101,7 +102,10 @@ LearnerState PpoLearner::save_state() const {
 }
 
 void PpoLearner::load_state(const LearnerState& st) {
-  if (state_u64s(st, "prepared", 1, "ppo")[0] == 0) return;
+  if (state_u64s(st, "prepared", 1, "ppo")[0] == 0) {
+    load_bc_init(st, "ppo");  // demonstrations still to be cloned
+    return;
+  }
   EnvShape shape;
   rl::ActorCritic ac = load_model(st, set_.net, "ppo", &shape);
   rl::PpoUpdater upd(ppo_, ac.num_params());
@@ -117,6 +121,7 @@ void PpoLearner::load_state(const LearnerState& st) {
   const double last_return = load_double(st, "last_return", "ppo");
   CurveRecorder curve = new_curve();
   if (curve.enabled()) curve.load(st, "curve.");
+  load_bc_init(st, "ppo");
 
   // Everything checked: commit.
   shape_ = shape;

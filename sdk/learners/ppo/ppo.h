@@ -1,7 +1,8 @@
 // PPO (Schulman et al., 2017) as an online learner: rollouts on a vector of
 // copies of the host's env, GAE, the clipped-surrogate update of rl/ppo.h,
 // observation normalization and reward scaling (rl/rollout.h), linear
-// learning-rate decay. See docs/learners/ppo.md.
+// learning-rate decay, optionally a policy initialized by behavior cloning on
+// the demonstrations (bc_init_*, learners/bc_init.h). See docs/learners/ppo.md.
 #ifndef LFD_SDK_LEARNERS_PPO_PPO_H_
 #define LFD_SDK_LEARNERS_PPO_PPO_H_
 

@@ -139,6 +139,7 @@ LearnerState TrpoLearner::save_state() const {
   st.algorithm = "trpo";
   st.config = resolved_;
   st.u64s["prepared"] = {prepared_ ? 1u : 0u};
+  save_bc_init(&st);
   if (!prepared_) return st;
   save_model(ac_, shape_, &st);
   const bool adam = critic_.method == rl::CriticMethod::kAdam;
@@ -156,7 +157,10 @@ LearnerState TrpoLearner::save_state() const {
 }
 
 void TrpoLearner::load_state(const LearnerState& st) {
-  if (state_u64s(st, "prepared", 1, "trpo")[0] == 0) return;
+  if (state_u64s(st, "prepared", 1, "trpo")[0] == 0) {
+    load_bc_init(st, "trpo");  // demonstrations still to be cloned
+    return;
+  }
   EnvShape shape;
   rl::ActorCritic ac = load_model(st, set_.net, "trpo", &shape);
   const auto& c = state_u64s(st, "counters", 3, "trpo");
@@ -177,6 +181,7 @@ void TrpoLearner::load_state(const LearnerState& st) {
   if (curve.enabled()) curve.load(st, "curve.");
   const std::array<uint64_t, 6> rs = load_rng(st, "rng", "trpo");
   const double last_return = load_double(st, "last_return", "trpo");
+  load_bc_init(st, "trpo");
 
   // Everything checked: commit.
   shape_ = shape;

@@ -3,8 +3,9 @@
 // the host's env, GAE (advantages not normalized by default), one natural-
 // gradient step per rollout under a KL bound (rl/trpo_step.h: conjugate
 // gradient over analytic Fisher products, backtracking line search), then a
-// critic fit (rl/critic_fit.h: L-BFGS, 25 iterations, history 5, L2 1e-3).
-// See docs/learners/trpo.md.
+// critic fit (rl/critic_fit.h: L-BFGS, 25 iterations, history 5, L2 1e-3);
+// optionally a policy initialized by behavior cloning on the demonstrations
+// (bc_init_*, learners/bc_init.h). See docs/learners/trpo.md.
 #ifndef LFD_SDK_LEARNERS_TRPO_TRPO_H_
 #define LFD_SDK_LEARNERS_TRPO_TRPO_H_
 

@@ -25,6 +25,32 @@ TEST(OnlineTest, SettingsReadTheSharedKeysAndCheckThreads) {
   EXPECT_EQ(s.collector.seed, 7u);
   EXPECT_EQ(s.collector.gamma, s.gamma);
   EXPECT_EQ(code_of([&] { check_online_settings(s, "test"); }), LFD_E_CONFIG);
+  EXPECT_EQ(s.bc_init.steps, 0u);  // off by default
+
+  Config bc = {{"bc_init_steps", "5"}, {"bc_init_lr", "0.01"}, {"bc_init_batch", "32"}};
+  ConfigReader rb(bc, "test");
+  const OnlineSettings sb = read_online_settings(rb, false);
+  rb.finish();
+  EXPECT_EQ(sb.bc_init.steps, 5u);
+  EXPECT_FLOAT_EQ(sb.bc_init.lr, 0.01f);
+  EXPECT_EQ(sb.bc_init.batch, 32u);
+}
+
+TEST(OnlineTest, SeedObsStatsAddsExactlyTheGivenObservations) {
+  rl::CollectorOptions co;
+  co.obs_clip = 5.0;
+  rl::Collector col(co, 2, 1, 0);
+  nn::Matrix obs(2, 3);
+  obs << 1, 2, 3,
+         -4, 0, 10;
+  seed_obs_stats(&col, obs);
+  RunningNormalizer want(2, 5.0);
+  want.update(obs.data(), 3);  // columns are the normalizer's rows
+  EXPECT_EQ(col.obs_stats().state(), want.state());
+  EXPECT_DOUBLE_EQ(col.obs_stats().mean()[1], 2.0);
+  seed_obs_stats(&col, obs);
+  EXPECT_EQ(col.obs_stats().count(), 6.0);
+  EXPECT_EQ(code_of([&] { seed_obs_stats(&col, nn::Matrix(3, 1)); }), LFD_E_DIMENSION);
 }
 
 TEST(OnlineTest, ModelRoundTripsAndRefusesOtherHiddenLayers) {
