@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "learners/online.h"
+#include "nn/affine_fold.h"
 #include "nn/losses.h"
 
 namespace lfd {
@@ -114,6 +115,7 @@ VinsLearner::VinsLearner(const Config& cfg) {
   shoot_.seed = seed_;
   shoot_.zero_base = r.get_choice("option", "bc", {"bc", "zero"}) == "zero";
   augment_ = r.get_bool("augment", true);
+  normalize_ = r.get_bool("normalize", true);
   value_fields_ = r.get_string("value_fields", "");
   model_fields_ = r.get_string("model_fields", "");
   perturb_fields_ = r.get_string("perturb_fields", "");
@@ -184,7 +186,7 @@ void VinsLearner::resolve_fields() {
         static_cast<uint32_t>(std::lower_bound(value.begin(), value.end(), c) - value.begin()));
 }
 
-void VinsLearner::prepare() {
+void VinsLearner::ensure_prepared() {
   if (prepared_) return;
   if (demos_.empty())
     fail(LFD_E_STATE, "%s has no demonstrations; call lfd_learner_add_demonstrations first",
@@ -193,21 +195,52 @@ void VinsLearner::prepare() {
   data_ = Transitions::from(demos_);
   if (data_.size() == 0) fail(LFD_E_STATE, "%s: the demonstrations hold no transition", kOwner);
   act_dim_ = data_.act_dim;
-  // Sigma: per-coordinate variance of the demonstration states.
-  perturb_std_.clear();
+  const uint32_t dm = static_cast<uint32_t>(shoot_.model_idx.size());
+  const uint32_t dv = static_cast<uint32_t>(value_idx_.size());
+  // Per-coordinate mean and variance of the demonstration states (Sigma) and
+  // of the model coordinates' changes.
   const double n = static_cast<double>(data_.obs.cols());
-  for (uint32_t c : perturb_idx_) {
+  auto moments = [&](uint32_t c, bool change, double* mean, double* var) {
     double s = 0, s2 = 0;
     for (Eigen::Index i = 0; i < data_.obs.cols(); ++i) {
-      const double x = data_.obs(c, i);
+      const double x = change ? data_.next_obs(c, i) - data_.obs(c, i) : data_.obs(c, i);
       s += x;
       s2 += x * x;
     }
-    const double var = std::max(0.0, s2 / n - (s / n) * (s / n));
-    perturb_std_.push_back(static_cast<float>(std::sqrt(rho_ * var)));
+    *mean = s / n;
+    *var = std::max(0.0, s2 / n - *mean * *mean);
+  };
+  // 1/std, with coordinates that barely vary left unscaled.
+  auto inv_std = [&](double var) {
+    return normalize_ && var > 1e-12 ? static_cast<float>(1.0 / std::sqrt(var)) : 1.0f;
+  };
+  v_mean_.setZero(dv);
+  v_inv_.setOnes(dv);
+  m_mean_.setZero(dm);
+  m_inv_.setOnes(dm);
+  d_inv_.setOnes(dm);
+  for (uint32_t j = 0; j < dm; ++j) {
+    double mean, var;
+    moments(shoot_.model_idx[j], false, &mean, &var);
+    if (normalize_) m_mean_[j] = static_cast<float>(mean);
+    m_inv_[j] = inv_std(var);
+    moments(shoot_.model_idx[j], true, &mean, &var);
+    d_inv_[j] = inv_std(var);
   }
-  const uint32_t dm = static_cast<uint32_t>(shoot_.model_idx.size());
-  const uint32_t dv = static_cast<uint32_t>(value_idx_.size());
+  for (uint32_t j = 0; j < dv; ++j) {
+    double mean, var;
+    moments(value_idx_[j], false, &mean, &var);
+    if (normalize_) v_mean_[j] = static_cast<float>(mean);
+    v_inv_[j] = inv_std(var);
+  }
+  // s~ = s + N(0, rho Sigma), in the value's (normalized) input units.
+  perturb_std_.clear();
+  for (size_t q = 0; q < perturb_idx_.size(); ++q) {
+    double mean, var;
+    moments(perturb_idx_[q], false, &mean, &var);
+    perturb_std_.push_back(static_cast<float>(std::sqrt(rho_ * var)) *
+                           v_inv_[perturb_in_value_[q]]);
+  }
   rng_.seed_with(seed_ ^ 0x5649'4E53'0000'0001ull);
   nn::MlpSpec vs;
   vs.input_dim = dv;
@@ -226,20 +259,95 @@ void VinsLearner::prepare() {
   m_ = nn::Mlp(ms, rng_);
   adam_v_ = nn::Adam(v_.num_params(), adam_opt_);
   adam_m_ = nn::Adam(m_.num_params(), adam_opt_);
+  acting_at_ = UINT64_MAX;
   prepared_ = true;
+}
+
+void VinsLearner::refresh_acting() const {
+  if (acting_at_ == steps_) return;
+  if (!prepared_) fail(LFD_E_STATE, "%s has not been trained yet", kOwner);
+  // Raw-unit copies: value(x) = v((x - mean) inv); model(x, a) = change,
+  // the network's output divided by d_inv.
+  const Eigen::Index dm = m_mean_.size(), m = act_dim_;
+  act_v_ = nn::fold_affine(v_, v_inv_, -v_mean_.cwiseProduct(v_inv_), nn::Vector(), nn::Vector());
+  nn::Vector in_scale = nn::Vector::Ones(dm + m), in_shift = nn::Vector::Zero(dm + m);
+  in_scale.head(dm) = m_inv_;
+  in_shift.head(dm) = -m_mean_.cwiseProduct(m_inv_);
+  act_m_ = nn::fold_affine(m_, in_scale, in_shift, d_inv_.cwiseInverse(), nn::Vector::Zero(dm));
+  acting_at_ = steps_;
+}
+
+const nn::Mlp& VinsLearner::acting_value() const {
+  refresh_acting();
+  return act_v_;
+}
+
+const nn::Mlp& VinsLearner::acting_model() const {
+  refresh_acting();
+  return act_m_;
+}
+
+void VinsLearner::append_transitions(const Transitions& t) {
+  if (!prepared_)
+    fail(LFD_E_STATE, "%s: append_transitions needs the prepared learner (ensure_prepared)",
+         kOwner);
+  if (t.obs_dim != data_.obs_dim || t.act_dim != data_.act_dim)
+    fail(LFD_E_DIMENSION, "%s: transitions of %u/%u obs/action dims, the buffer holds %u/%u",
+         kOwner, t.obs_dim, t.act_dim, data_.obs_dim, data_.act_dim);
+  const Eigen::Index n0 = static_cast<Eigen::Index>(data_.size()),
+                     n = static_cast<Eigen::Index>(t.size());
+  if (n == 0) return;
+  if (t.obs.cols() != n || t.next_obs.cols() != n || t.act.cols() != n ||
+      t.terminal.size() != static_cast<size_t>(n))
+    fail(LFD_E_DIMENSION, "%s: append_transitions got inconsistent column counts", kOwner);
+  auto grow = [&](Eigen::MatrixXf& dst, const Eigen::MatrixXf& src) {
+    dst.conservativeResize(dst.rows(), n0 + n);
+    dst.rightCols(n) = src;
+  };
+  grow(data_.obs, t.obs);
+  grow(data_.act, t.act);
+  grow(data_.next_obs, t.next_obs);
+  data_.rew.conservativeResize(n0 + n);
+  data_.rew.tail(n) = t.rew;
+  data_.terminal.insert(data_.terminal.end(), t.terminal.begin(), t.terminal.end());
+  const uint32_t ep0 = data_.num_episodes();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    data_.level.push_back(t.level.empty() ? 0 : t.level[i]);
+    data_.episode.push_back(ep0 + (t.episode.empty() ? 0 : t.episode[i]));
+    data_.step.push_back(t.step.empty() ? 0 : t.step[i]);
+  }
+}
+
+void VinsLearner::train_value_model(uint64_t n, bool negative_sampling) {
+  ensure_prepared();
+  for (uint64_t i = 0; i < n; ++i) step(negative_sampling ? static_cast<float>(mu_) : 0.0f);
+}
+
+void VinsLearner::act(const float* obs, float* act, bool zero_base, Rng* rng) const {
+  refresh_acting();
+  if (!bc_policy_) bc_policy_ = std::make_unique<Policy>(bc_->export_policy());
+  thread_local std::vector<float> base;
+  base.assign(act_dim_, 0.0f);
+  if (!zero_base) bc_policy_->act(obs, base.data());
+  VinsShootParams p = shoot_;
+  p.zero_base = zero_base;
+  vins_shoot(p, act_v_, act_m_, bc_policy_->snapshot().act_space, obs, data_.obs_dim, base.data(),
+             act, rng);
 }
 
 nn::Vector VinsLearner::value_of(const nn::Matrix& obs) const {
   if (!prepared_) fail(LFD_E_STATE, "%s has not been trained yet", kOwner);
   nn::Matrix x(static_cast<Eigen::Index>(value_idx_.size()), obs.cols()), y;
   for (Eigen::Index i = 0; i < obs.cols(); ++i)
-    for (size_t j = 0; j < value_idx_.size(); ++j)
-      x(static_cast<Eigen::Index>(j), i) = obs(value_idx_[j], i);
+    for (size_t j = 0; j < value_idx_.size(); ++j) {
+      const Eigen::Index q = static_cast<Eigen::Index>(j);
+      x(q, i) = (obs(value_idx_[j], i) - v_mean_[q]) * v_inv_[q];
+    }
   v_.infer_batch(x, y);
   return y.row(0).transpose();
 }
 
-void VinsLearner::step() {
+void VinsLearner::step(float mu) {
   const Eigen::Index b = batch_size_;
   const Eigen::Index dv = static_cast<Eigen::Index>(value_idx_.size());
   const Eigen::Index dm = static_cast<Eigen::Index>(shoot_.model_idx.size());
@@ -256,8 +364,8 @@ void VinsLearner::step() {
   for (Eigen::Index i = 0; i < b; ++i) {
     const uint32_t t = idx_[i];
     for (Eigen::Index j = 0; j < dv; ++j) {
-      xv_(j, i) = data_.obs(value_idx_[j], t);
-      next_v_(j, i) = data_.next_obs(value_idx_[j], t);
+      xv_(j, i) = (data_.obs(value_idx_[j], t) - v_mean_[j]) * v_inv_[j];
+      next_v_(j, i) = (data_.next_obs(value_idx_[j], t) - v_mean_[j]) * v_inv_[j];
     }
     rew_[i] = data_.rew[t];
     term_[i] = data_.terminal[t];
@@ -288,7 +396,6 @@ void VinsLearner::step() {
     ltd += static_cast<double>(e) * e;
     gv_(0, i) = 2.0f * e / static_cast<float>(ntd);
   }
-  const float mu = static_cast<float>(mu_);
   for (Eigen::Index i = 0; i < b; ++i) {
     const float e = v(0, ntd + i) - y_ns_[i];
     lns += static_cast<double>(e) * e;
@@ -310,8 +417,8 @@ void VinsLearner::step() {
     const uint32_t t = idx_[i];
     for (Eigen::Index j = 0; j < dm; ++j) {
       const uint32_t c = shoot_.model_idx[j];
-      xm_(j, i) = data_.obs(c, t);
-      tm_(j, i) = data_.next_obs(c, t) - data_.obs(c, t);
+      xm_(j, i) = (data_.obs(c, t) - m_mean_[j]) * m_inv_[j];
+      tm_(j, i) = (data_.next_obs(c, t) - data_.obs(c, t)) * d_inv_[j];
     }
     for (uint32_t d = 0; d < act_dim_; ++d) xm_(dm + d, i) = data_.act(d, t);
   }
@@ -340,12 +447,12 @@ TrainReport VinsLearner::iterate(uint64_t budget_left, ProgressReporter& progres
     // Stage 1: the BC policy (one epoch of the bc learner).
     report = bc_->iterate(budget_left, progress);
   } else {
-    prepare();
+    ensure_prepared();
     const uint64_t chunk = 1000;
     uint64_t n = std::min<uint64_t>(chunk, max_steps_ - steps_);
     if (budget_left > 0) n = std::min(n, budget_left);
     for (uint64_t i = 0; i < n; ++i) {
-      step();
+      step(static_cast<float>(mu_));
       progress.report(steps_done(), td_loss_ + mu_ * ns_loss_, model_loss_);
     }
     ++iteration_;
@@ -365,8 +472,8 @@ PolicySnapshot VinsLearner::export_policy() const {
   register_vins_shoot();
   PolicySnapshot s = bc_->export_policy();  // "pi" with its normalizer
   s.algorithm = kAlgo;
-  s.networks.push_back(v_.to_data("value"));
-  s.networks.push_back(m_.to_data("model"));
+  s.networks.push_back(acting_value().to_data("value"));
+  s.networks.push_back(acting_model().to_data("model"));
   s.act_kind = LFD_ACT_PROCEDURE;
   s.procedure = kVinsShootProcedure;
   s.procedure_params.clear();
@@ -451,7 +558,7 @@ void VinsLearner::load_state(const LearnerState& st) {
   resolve_fields();
   if (state_u64s(st, "prepared", 1, kAlgo)[0] == 0) return;
   started_ = true;
-  prepare();
+  ensure_prepared();
   if (!value || !target || !model)
     fail(LFD_E_FORMAT, "vins checkpoint lacks the networks value, value_target and model");
   restore_params(*value, &v_, "value");
@@ -466,6 +573,8 @@ void VinsLearner::load_state(const LearnerState& st) {
   td_loss_ = load_double(st, "td_loss", kAlgo);
   ns_loss_ = load_double(st, "ns_loss", kAlgo);
   model_loss_ = load_double(st, "model_loss", kAlgo);
+  acting_at_ = UINT64_MAX;
+  bc_policy_.reset();
 }
 
 }  // namespace lfd

@@ -18,6 +18,7 @@
 #include "learners/vins/vins_shoot.h"
 #include "nn/adam.h"
 #include "nn/mlp.h"
+#include "policy/policy.h"
 
 namespace lfd {
 
@@ -46,12 +47,36 @@ class VinsLearner : public Learner {
   LearnerState save_state() const override;
   void load_state(const LearnerState& state) override;
 
-  // For tests and hosts: the networks as trained (raw observation coordinates).
+  // The networks as trained (normalized inputs and model targets when
+  // `normalize` is on; acting_value/acting_model are the raw-unit copies).
   const nn::Mlp& value() const { return v_; }
   const nn::Mlp& model() const { return m_; }
   const VinsShootParams& shoot_params() const { return shoot_; }
   // V on the value coordinates of each raw observation (obs_dim x B).
   nn::Vector value_of(const nn::Matrix& obs) const;
+  // --- For VINS+RL (Algorithm 3, learner vins_rl) and the oracle ablation ---
+  // Networks as the exported snapshot holds them (raw observation units,
+  // the input/output normalization folded in); rebuilt after training.
+  const nn::Mlp& acting_value() const;
+  const nn::Mlp& acting_model() const;
+  // Builds the networks and statistics from the demonstrations (idempotent;
+  // iterate() calls it after BC). LFD_E_STATE without demonstrations.
+  void ensure_prepared();
+  // Appends transitions (e.g. collected online) to the buffer the value and
+  // model train on; the normalization statistics stay those of the demos.
+  // LFD_E_DIMENSION on a shape mismatch; LFD_E_STATE before ensure_prepared.
+  void append_transitions(const Transitions& t);
+  size_t buffer_size() const { return data_.size(); }
+  // n updates of value, model and target on the buffer (what iterate() does
+  // per step), with or without the negative-sampling term (Alg. 3: without).
+  void train_value_model(uint64_t n, bool negative_sampling);
+  // The induced policy for one raw observation: candidates around the BC
+  // action (zero_base = false) or 0; noise from `rng` when given, else seeded
+  // from the observation as the snapshot does.
+  void act(const float* obs, float* act, bool zero_base, Rng* rng = nullptr) const;
+  // The internal BC learner (its snapshot is the BC baseline).
+  const BcLearner& bc() const { return *bc_; }
+
   // Mean losses of the last VINS step (NaN before).
   double last_td_loss() const { return td_loss_; }
   double last_ns_loss() const { return ns_loss_; }
@@ -59,15 +84,15 @@ class VinsLearner : public Learner {
 
  private:
   void resolve_fields();  // LFD_E_CONFIG for unknown or inconsistent fields
-  void prepare();
-  void step();  // one value, model and target update
+  void step(float mu);    // one value, model and target update
+  void refresh_acting() const;
 
   // Config.
   Config resolved_, bc_cfg_;
   double mu_ = 1.0, lambda_ = 10.0, rho_ = 0.1, tau_ = 0.005;
   uint32_t batch_size_ = 256;
   uint64_t max_steps_ = 20000;
-  bool augment_ = true;
+  bool augment_ = true, normalize_ = true;
   std::string value_fields_, model_fields_, perturb_fields_;
   std::vector<uint32_t> value_hidden_, model_hidden_;
   nn::Adam::Options adam_opt_;
@@ -80,6 +105,9 @@ class VinsLearner : public Learner {
   std::vector<uint32_t> value_idx_, perturb_idx_;
   std::vector<float> perturb_std_;          // sqrt(rho * variance) per perturbed coordinate
   std::vector<uint32_t> perturb_in_value_;  // position of each perturbed coordinate in value_idx_
+  // Normalization (identity when normalize_ is off): value and model inputs
+  // x_n = (x - mean) * inv; the model's target is the change * dinv.
+  nn::Vector v_mean_, v_inv_, m_mean_, m_inv_, d_inv_;
   uint32_t act_dim_ = 0;
   Transitions data_;
   nn::Mlp v_, v_bar_, m_;
@@ -87,6 +115,10 @@ class VinsLearner : public Learner {
   Rng rng_;
   uint64_t steps_ = 0, iteration_ = 0;
   double td_loss_ = NAN, ns_loss_ = NAN, model_loss_ = NAN;
+  // Acting copies (raw units) and the BC policy, rebuilt when stale.
+  mutable nn::Mlp act_v_, act_m_;
+  mutable uint64_t acting_at_ = UINT64_MAX;
+  mutable std::unique_ptr<Policy> bc_policy_;
   // Scratch.
   nn::Matrix xv_, next_v_, sv_, stv_, xm_, tm_, gv_, gm_;
   nn::Vector y_td_, y_ns_;

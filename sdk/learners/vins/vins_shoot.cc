@@ -95,24 +95,33 @@ VinsShootParams VinsShootParams::from_params(const std::map<std::string, double>
   return s;
 }
 
+Rng vins_obs_rng(uint64_t seed, const float* obs, uint32_t obs_dim) {
+  Hash64 h(seed);
+  h.update(obs, sizeof(float) * obs_dim);
+  return Rng(h.digest());
+}
+
+void vins_candidate(const VinsShootParams& p, const ActionSpace& as, const float* base, Rng& rng,
+                    float* out) {
+  for (uint32_t d = 0; d < as.dim; ++d)
+    out[d] = (p.zero_base ? 0.0f : base[d]) + p.alpha * static_cast<float>(rng.uniform(-1.0, 1.0));
+  as.clip(out);
+}
+
 void vins_shoot(const VinsShootParams& p, const nn::Mlp& value, const nn::Mlp& model,
                 const ActionSpace& as, const float* obs, uint32_t obs_dim, const float* base,
-                float* act) {
+                float* act, Rng* rng) {
   thread_local nn::Matrix xm, ym, xv, yv;
   const Eigen::Index k = p.k, m = as.dim;
   const Eigen::Index dm = static_cast<Eigen::Index>(p.model_idx.size());
   const Eigen::Index dv = static_cast<Eigen::Index>(p.value_pos.size());
-  Hash64 h(p.seed);
-  h.update(obs, sizeof(float) * obs_dim);
-  Rng rng(h.digest());
+  Rng own = rng ? Rng(0) : vins_obs_rng(p.seed, obs, obs_dim);
+  Rng& r = rng ? *rng : own;
   xm.resize(dm + m, k);
   for (Eigen::Index i = 0; i < k; ++i) {
     float* col = xm.col(i).data();
     for (Eigen::Index j = 0; j < dm; ++j) col[j] = obs[p.model_idx[j]];
-    for (Eigen::Index d = 0; d < m; ++d)
-      col[dm + d] =
-          (p.zero_base ? 0.0f : base[d]) + p.alpha * static_cast<float>(rng.uniform(-1.0, 1.0));
-    as.clip(col + dm);
+    vins_candidate(p, as, base, r, col + dm);
   }
   model.infer_batch(xm, ym);  // predicted change of the model coordinates
   xv.resize(dv, k);

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/rng.h"
 #include "core/space.h"
 #include "nn/mlp.h"
 
@@ -42,9 +43,17 @@ struct VinsShootParams {
 // Chooses the action for raw observation `obs` (obs_dim floats); `base` is
 // the BC action (ignored with zero_base). Batched over the k candidates;
 // thread-local scratch, so allocation-free after a thread's first call.
+// The candidates' noise comes from `rng` when given (online collection),
+// else from an Rng seeded with hash(p.seed, obs) (the snapshot's rule).
 void vins_shoot(const VinsShootParams& p, const nn::Mlp& value, const nn::Mlp& model,
                 const ActionSpace& as, const float* obs, uint32_t obs_dim, const float* base,
-                float* act);
+                float* act, Rng* rng = nullptr);
+// The Rng the snapshot's rule seeds for observation `obs`.
+Rng vins_obs_rng(uint64_t seed, const float* obs, uint32_t obs_dim);
+// Writes candidate a0 + alpha xi, xi ~ U[-1, 1]^m (a0 = base, or 0 with
+// zero_base), clipped to the action bounds, into out (as.dim floats).
+void vins_candidate(const VinsShootParams& p, const ActionSpace& as, const float* base, Rng& rng,
+                    float* out);
 
 // Registers the "vins_shoot" ActProcedure with the policy runtime; safe to
 // call any number of times (the first call registers).

@@ -9,6 +9,7 @@
 #include "core/config.h"
 #include "core/error.h"
 #include "data/policy_io.h"
+#include "data/transitions.h"
 #include "env/env.h"
 #include "nn/losses.h"
 #include "policy/policy.h"
@@ -240,20 +241,23 @@ TEST(VinsTest, ExportedSnapshotActsAsTheLearnerAndReproducibly) {
   for (int i = 0; i < 20; ++i) {
     float obs[6];
     for (float& x : obs) x = static_cast<float>(rng.uniform(-1, 1));
-    float a[2], b[2], c[2], d[2], base[2], direct[2], o[2];
+    float a[2], b[2], c[2], d[2], base[2], direct[2], o[2], la[2];
     mem.act(obs, a);
     mem.act(obs, b);
     again.act(obs, c);
     loaded.act(obs, d);
     bc.act(obs, base);
-    // The in-memory learner's own networks and parameters.
-    vins_shoot(l.shoot_params(), l.value(), l.model(), snap.act_space, obs, 6, base, direct);
+    // The in-memory learner's acting networks and parameters, and its act().
+    vins_shoot(l.shoot_params(), l.acting_value(), l.acting_model(), snap.act_space, obs, 6, base,
+               direct);
+    l.act(obs, la, false);
     other_seed.act(obs, o);
     for (int j = 0; j < 2; ++j) {
       EXPECT_EQ(a[j], b[j]);
       EXPECT_EQ(a[j], c[j]);
       EXPECT_EQ(a[j], d[j]);
       EXPECT_EQ(a[j], direct[j]);
+      EXPECT_EQ(a[j], la[j]);
       EXPECT_LE(std::fabs(a[j] - base[j]), 0.3f + 1e-6f);  // alpha = 0.3 box around BC
     }
     differs_from_bc += a[0] != base[0];
@@ -318,6 +322,64 @@ TEST(VinsTest, BadConfigIsRefused) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("goal"), std::string::npos) << e.what();
   }
+}
+
+// VINS+RL's entry points: transitions appended to the buffer are trained on
+// (here: a copy of the demos with their reward changed moves the value), a
+// wrong shape is refused, and act() with an Rng draws around 0 or BC.
+TEST(VinsTest, AppendedTransitionsAreTrainedOnAndActTakesAnRng) {
+  auto env = make_env("builtin:point_reach", Config());
+  const Dataset ds = corridor_demos(*env, 3, 5);
+  VinsLearner l(small_config({{"bc_steps", "50"}, {"steps", "50"}, {"alpha", "0.2"}}));
+  l.add_demonstrations(ds);
+  EXPECT_EQ(code_of([&] { l.append_transitions(Transitions()); }), LFD_E_STATE);
+  l.train(0, nullptr, nullptr);
+  const size_t n0 = l.buffer_size();
+  Transitions t = Transitions::from({ds});
+  EXPECT_EQ(n0, t.size());
+  Transitions bad = t;
+  bad.obs_dim += 1;
+  EXPECT_EQ(code_of([&] { l.append_transitions(bad); }), LFD_E_DIMENSION);
+  EXPECT_EQ(l.buffer_size(), n0);
+  // Only the appended copies remain relevant after many updates if the
+  // demos' own transitions are few; compare against training on demos only.
+  VinsLearner same(small_config({{"bc_steps", "50"}, {"steps", "50"}, {"alpha", "0.2"}}));
+  same.add_demonstrations(ds);
+  same.train(0, nullptr, nullptr);
+  for (int c = 0; c < 4; ++c) {
+    Transitions far = t;
+    far.rew.setConstant(-10.0f);  // ten times the cost per step
+    l.append_transitions(far);
+  }
+  EXPECT_EQ(l.buffer_size(), 5 * n0);
+  l.train_value_model(300, false);
+  same.train_value_model(300, false);
+  Eigen::MatrixXf states = t.obs.leftCols(20);
+  EXPECT_LT(l.value_of(states).mean(), same.value_of(states).mean() - 5.0)
+      << "appended transitions with a larger cost should lower the value";
+  // act(): candidates around 0 stay in the alpha box; an Rng makes draws differ.
+  float obs[6] = {0.1f, 0.2f, 0, 0, 0.5f, 0}, a1[2], a2[2];
+  Rng rng(3);
+  int differ = 0;
+  for (int i = 0; i < 10; ++i) {
+    l.act(obs, a1, true, &rng);
+    l.act(obs, a2, true, &rng);
+    EXPECT_LE(std::fabs(a1[0]), 0.2f + 1e-6f);
+    EXPECT_LE(std::fabs(a1[1]), 0.2f + 1e-6f);
+    differ += a1[0] != a2[0];
+  }
+  EXPECT_GT(differ, 5);
+}
+
+// normalize=false: the acting networks are the trained ones.
+TEST(VinsTest, WithoutNormalizationTheExportedNetworksAreTheTrainedOnes) {
+  auto env = make_env("builtin:point_reach", Config());
+  const Dataset ds = corridor_demos(*env, 2, 3);
+  VinsLearner l(small_config({{"bc_steps", "20"}, {"steps", "20"}, {"normalize", "false"}}));
+  l.add_demonstrations(ds);
+  l.train(0, nullptr, nullptr);
+  EXPECT_EQ(l.acting_value().params(), l.value().params());
+  EXPECT_EQ(l.acting_model().params(), l.model().params());
 }
 
 }  // namespace
