@@ -6,6 +6,7 @@
 #include "learners/ppo/ppo.h"
 #include "learners/trpo/trpo.h"
 #include "learners/vins/vins.h"
+#include "learners/vins_rl/vins_rl.h"
 
 namespace lfd {
 
@@ -21,6 +22,8 @@ const std::vector<LearnerInfo>& learner_registry() {
        [](const Config& c) { return std::unique_ptr<Learner>(new TrpoLearner(c)); }},
       {"vins", "VINS: BC plus value-guided shooting with a negatively sampled value and a model",
        [](const Config& c) { return std::unique_ptr<Learner>(new VinsLearner(c)); }},
+      {"vins_rl", "VINS+RL: VINS, then stages of interaction refitting value and model (online)",
+       [](const Config& c) { return std::unique_ptr<Learner>(new VinsRlLearner(c)); }},
   };
   return registry;
 }
