@@ -106,10 +106,10 @@ VinsLearner::VinsLearner(const Config& cfg) {
   lambda_ = r.get_double("ns_lambda", 10.0, 0.0, 1e6);
   rho_ = r.get_double("rho", 0.1, 0.0, 1e6);
   shoot_.k = static_cast<uint32_t>(r.get_int("k", 64, 1, 1 << 16));
-  shoot_.alpha = static_cast<float>(r.get_double("alpha", 0.5, 0.0, 1e6));
+  shoot_.alpha = static_cast<float>(r.get_double("alpha", 0.1, 0.0, 1e6));
   tau_ = r.get_double("tau", 0.005, 0.0, 1.0);
   batch_size_ = static_cast<uint32_t>(r.get_int("batch_size", 256, 1, 1 << 20));
-  max_steps_ = static_cast<uint64_t>(r.get_int("steps", 20000, 0, int64_t{1} << 40));
+  max_steps_ = static_cast<uint64_t>(r.get_int("steps", 2500, 0, int64_t{1} << 40));
   adam_opt_.lr = static_cast<float>(r.get_double("lr", 3e-4, 1e-8, 1.0));
   seed_ = static_cast<uint64_t>(r.get_int("seed", 0, 0, int64_t{1} << 52));
   shoot_.seed = seed_;
@@ -491,15 +491,7 @@ LearnerState VinsLearner::save_state() const {
   st.config = resolved_;
   st.datasets = demos_;
   // The internal BC learner's state, its entries prefixed "bc.".
-  const LearnerState b = bc_->save_state();
-  for (const auto& kv : b.u64s) st.u64s["bc." + kv.first] = kv.second;
-  for (const auto& kv : b.floats) st.floats["bc." + kv.first] = kv.second;
-  for (const auto& kv : b.doubles) st.doubles["bc." + kv.first] = kv.second;
-  for (const auto& kv : b.strings) st.strings["bc." + kv.first] = kv.second;
-  for (NetworkData nd : b.networks) {
-    nd.name = "bc." + nd.name;
-    st.networks.push_back(std::move(nd));
-  }
+  nest_state(bc_->save_state(), "bc.", &st);
   st.u64s["prepared"] = {prepared_ ? 1u : 0u};
   if (!prepared_) return st;
   st.networks.push_back(v_.to_data("value"));
@@ -518,30 +510,10 @@ LearnerState VinsLearner::save_state() const {
 }
 
 void VinsLearner::load_state(const LearnerState& st) {
-  LearnerState b;
-  b.algorithm = "bc";
-  b.config = bc_cfg_;
-  b.datasets = st.datasets;
-  auto unprefix = [](const std::string& k, std::string* out) {
-    if (k.rfind("bc.", 0) != 0) return false;
-    *out = k.substr(3);
-    return true;
-  };
-  std::string k;
-  for (const auto& kv : st.u64s)
-    if (unprefix(kv.first, &k)) b.u64s[k] = kv.second;
-  for (const auto& kv : st.floats)
-    if (unprefix(kv.first, &k)) b.floats[k] = kv.second;
-  for (const auto& kv : st.doubles)
-    if (unprefix(kv.first, &k)) b.doubles[k] = kv.second;
-  for (const auto& kv : st.strings)
-    if (unprefix(kv.first, &k)) b.strings[k] = kv.second;
+  const LearnerState b = unnest_state(st, "bc.", "bc", bc_cfg_, st.datasets);
   const NetworkData *value = nullptr, *target = nullptr, *model = nullptr;
   for (const auto& nd : st.networks) {
-    if (unprefix(nd.name, &k)) {
-      b.networks.push_back(nd);
-      b.networks.back().name = k;
-    } else if (nd.name == "value") {
+    if (nd.name == "value") {
       value = &nd;
     } else if (nd.name == "value_target") {
       target = &nd;

@@ -91,7 +91,7 @@ class VinsLearner : public Learner {
   Config resolved_, bc_cfg_;
   double mu_ = 1.0, lambda_ = 10.0, rho_ = 0.1, tau_ = 0.005;
   uint32_t batch_size_ = 256;
-  uint64_t max_steps_ = 20000;
+  uint64_t max_steps_ = 2500;
   bool augment_ = true, normalize_ = true;
   std::string value_fields_, model_fields_, perturb_fields_;
   std::vector<uint32_t> value_hidden_, model_hidden_;

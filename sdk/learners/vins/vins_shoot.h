@@ -25,7 +25,7 @@ constexpr const char* kVinsShootProcedure = "vins_shoot";
 
 struct VinsShootParams {
   uint32_t k = 64;         // candidates per call
-  float alpha = 0.5f;      // half-width of the candidate box
+  float alpha = 0.1f;      // half-width of the candidate box
   bool zero_base = false;  // option "zero": candidates around 0, not the BC action
   uint64_t seed = 0;       // < 2^53 (stored as a double)
   // Observation coordinates the model sees and predicts (ascending).

@@ -81,12 +81,6 @@ std::vector<uint64_t> u64s_of(const std::vector<T>& v) {
   return std::vector<uint64_t>(v.begin(), v.end());
 }
 
-bool unprefix(const std::string& k, std::string* out) {
-  if (k.rfind(kPrefix, 0) != 0) return false;
-  *out = k.substr(kPrefix.size());
-  return true;
-}
-
 }  // namespace
 
 VinsRlLearner::VinsRlLearner(const Config& cfg) {
@@ -332,15 +326,7 @@ LearnerState VinsRlLearner::save_state() const {
   st.config = resolved_;
   st.datasets = demos_;
   // The inner VINS's state, its entries prefixed "vins." (its datasets are ours).
-  const LearnerState v = vins_->save_state();
-  for (const auto& kv : v.u64s) st.u64s[kPrefix + kv.first] = kv.second;
-  for (const auto& kv : v.floats) st.floats[kPrefix + kv.first] = kv.second;
-  for (const auto& kv : v.doubles) st.doubles[kPrefix + kv.first] = kv.second;
-  for (const auto& kv : v.strings) st.strings[kPrefix + kv.first] = kv.second;
-  for (NetworkData nd : v.networks) {
-    nd.name = kPrefix + nd.name;
-    st.networks.push_back(std::move(nd));
-  }
+  nest_state(vins_->save_state(), kPrefix, &st);
   st.u64s["counters"] = {offline_done_ ? 1u : 0u, offline_steps_, env_steps_, stages_, episodes_,
                          iteration_};
   save_rng(rng_, "rng", &st);
@@ -364,24 +350,7 @@ LearnerState VinsRlLearner::save_state() const {
 }
 
 void VinsRlLearner::load_state(const LearnerState& st) {
-  LearnerState v;
-  v.algorithm = "vins";
-  v.config = vins_cfg_;
-  v.datasets = st.datasets;
-  std::string k;
-  for (const auto& kv : st.u64s)
-    if (unprefix(kv.first, &k)) v.u64s[k] = kv.second;
-  for (const auto& kv : st.floats)
-    if (unprefix(kv.first, &k)) v.floats[k] = kv.second;
-  for (const auto& kv : st.doubles)
-    if (unprefix(kv.first, &k)) v.doubles[k] = kv.second;
-  for (const auto& kv : st.strings)
-    if (unprefix(kv.first, &k)) v.strings[k] = kv.second;
-  for (const auto& nd : st.networks)
-    if (unprefix(nd.name, &k)) {
-      v.networks.push_back(nd);
-      v.networks.back().name = k;
-    }
+  const LearnerState v = unnest_state(st, kPrefix, "vins", vins_cfg_, st.datasets);
   const auto& cnt = state_u64s(st, "counters", 6, kAlgo);
   const auto& dims = state_u64s(st, "collected_dims", 3, kAlgo);
   const size_t n = static_cast<size_t>(dims[2]);

@@ -13,18 +13,12 @@
 #include "core/error.h"
 #include "env/env.h"
 #include "nn/network_data.h"
+#include "unit/status_of.h"
 
 namespace lfd {
 namespace {
 
-int code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return LFD_OK;
-}
+using lfd::testing::code_of;
 
 // V(x) = -(|x0 - c0| + |x1 - c1|): minus the l1 distance of the position to c,
 // exactly, with one hidden ReLU layer.

@@ -16,29 +16,22 @@
 #include "data/checkpoint_io.h"
 #include "env/env.h"
 #include "policy/policy.h"
+#include "unit/status_of.h"
+#include "unit/learners/corridor_demos.h"
 
 namespace lfd {
 namespace {
 
-int code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return LFD_OK;
-}
+using lfd::testing::code_of;
+using lfd::testing::corridor_demos;
+using lfd::testing::kGoalX;
+using lfd::testing::kGoalY;
 
 std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  std::string msg;
+  code_of(f, &msg);
+  return msg;
 }
-
-constexpr double kGoalX = 0.5, kGoalY = 0.0;
 
 // point_reach with the goal fixed at (kGoalX, kGoalY) and the start uniform
 // over the square (at least 0.35 from the goal), at rest: the demonstrations
@@ -77,41 +70,6 @@ class FixedGoalReach : public Env {
         inner_(std::move(inner)) {}
   std::unique_ptr<Env> inner_;
 };
-
-// Noisy-expert demonstrations from rest in the strip x in [-0.9, -0.6],
-// y in [-0.3, 0.3] (successful episodes only): a corridor left of the goal.
-Dataset corridor_demos(Env& env, int episodes, uint64_t seed) {
-  const EnvSpec& sp = env.spec();
-  Dataset ds(sp.obs_dim, sp.act_space);
-  ds.fields() = sp.fields;
-  Rng rng(seed);
-  std::vector<float> obs(sp.obs_dim), act(2);
-  for (int made = 0, tries = 0; made < episodes && tries < 10 * episodes; ++tries) {
-    env.reset(seed + tries, obs.data());
-    const double s[7] = {rng.uniform(-0.9, -0.6), rng.uniform(-0.3, 0.3), 0, 0, kGoalX, kGoalY, 0};
-    env.set_state(s, obs.data());
-    Episode ep;
-    ep.quality_level = 0;
-    ep.obs = obs;
-    for (;;) {
-      env.expert_act(obs.data(), act.data());
-      for (float& a : act)
-        a = std::max(-1.0f, std::min(1.0f, a + static_cast<float>(0.3 * rng.normal())));
-      const StepResult r = env.step(act.data(), obs.data());
-      ep.act.insert(ep.act.end(), act.begin(), act.end());
-      ep.rew.push_back(r.reward);
-      ep.obs.insert(ep.obs.end(), obs.begin(), obs.end());
-      if (r.end_flags) {
-        ep.end_flags = r.end_flags;
-        break;
-      }
-    }
-    if (!ep.success()) continue;
-    ds.add_episode(ep);
-    ++made;
-  }
-  return ds;
-}
 
 // Small networks and stages so that the binary stays fast.
 Config tiny_config(Config extra = {}) {

@@ -13,18 +13,16 @@
 #include "env/env.h"
 #include "nn/losses.h"
 #include "policy/policy.h"
+#include "unit/status_of.h"
+#include "unit/learners/corridor_demos.h"
 
 namespace lfd {
 namespace {
 
-int code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return LFD_OK;
-}
+using lfd::testing::code_of;
+using lfd::testing::corridor_demos;
+using lfd::testing::kGoalX;
+using lfd::testing::kGoalY;
 
 // Small networks so that the whole binary stays fast (the defaults are the
 // paper's sizes).
@@ -43,45 +41,6 @@ Config small_config(Config extra = {}) {
               {"alpha", "1"}};
   for (const auto& kv : extra) c[kv.first] = kv.second;
   return c;
-}
-
-// point_reach state: px py vx vy gx gy t.
-constexpr double kGoalX = 0.5, kGoalY = 0.0;
-
-// Noisy-expert demonstrations towards a fixed goal, starting at rest in the
-// strip x in [-0.9, -0.6], y in [-0.3, 0.3] (successful episodes only), so
-// the demonstrated states cover a corridor to the left of the goal.
-Dataset corridor_demos(Env& env, int episodes, uint64_t seed) {
-  const EnvSpec& sp = env.spec();
-  Dataset ds(sp.obs_dim, sp.act_space);
-  ds.fields() = sp.fields;
-  Rng rng(seed);
-  std::vector<float> obs(sp.obs_dim), act(2);
-  for (int made = 0, tries = 0; made < episodes && tries < 10 * episodes; ++tries) {
-    env.reset(seed + tries, obs.data());
-    const double s[7] = {rng.uniform(-0.9, -0.6), rng.uniform(-0.3, 0.3), 0, 0, kGoalX, kGoalY, 0};
-    env.set_state(s, obs.data());
-    Episode ep;
-    ep.quality_level = 0;
-    ep.obs = obs;
-    for (;;) {
-      env.expert_act(obs.data(), act.data());
-      for (float& a : act)
-        a = std::max(-1.0f, std::min(1.0f, a + static_cast<float>(0.3 * rng.normal())));
-      const StepResult r = env.step(act.data(), obs.data());
-      ep.act.insert(ep.act.end(), act.begin(), act.end());
-      ep.rew.push_back(r.reward);
-      ep.obs.insert(ep.obs.end(), obs.begin(), obs.end());
-      if (r.end_flags) {
-        ep.end_flags = r.end_flags;
-        break;
-      }
-    }
-    if (!ep.success()) continue;
-    ds.add_episode(ep);
-    ++made;
-  }
-  return ds;
 }
 
 // Runs one episode of `p` from state s; true on success.
