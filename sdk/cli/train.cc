@@ -66,8 +66,7 @@ int run_train(const TrainOptions& o) {
   if (!o.demos.empty() && env) {
     // Online learners use the demos and the env; offline ones use the env
     // only for the evaluation below.
-    std::printf("trained %s with %llu demonstration episodes (%llu steps) from %zu file(s), "
-                "env %s\n",
+    std::printf("trained %s on %llu episodes (%llu steps) from %zu file(s) and env %s\n",
                 pi.algorithm, static_cast<unsigned long long>(episodes),
                 static_cast<unsigned long long>(steps), o.demos.size(), env_info(env.get()).name);
   } else if (!o.demos.empty()) {
