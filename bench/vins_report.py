@@ -298,14 +298,15 @@ def curves(files, commit, table_dir):
             if f.startswith("push_100_seed") and f.endswith(".jsonl"):
                 rows += [json.loads(l) for l in open(os.path.join(table_dir, f)) if l.strip()]
     seeds = sorted({s for r in runs.values() for s in r})
-    rows = [r for r in rows if r["seed"] in seeds]
+    rows = [r for r in rows if r["seed"] in seeds and r["variant"] in ("bc", "vins", "no_bc")]
     if rows:
         out.append("Before any interaction (the same seeds' datasets, from "
                    "`bench/run_vins_bench.sh`, %s evaluation episodes each): " % "/".join(
                        sorted({str(r["episodes"]) for r in rows})) + "; ".join(
             "%s %s" % (T2_NAMES[v], fmt([rate(r) for r in rows if r["variant"] == v]))
             for v in ("bc", "vins", "no_bc") if any(r["variant"] == v for r in rows)) +
-            ". PPO from BC starts from its own BC (`bc_init_steps`), not this one.")
+            ". PPO from BC starts from its own BC (`bc_init_steps`), not this one, and its first "
+            "evaluation comes after its first rollouts and updates.")
         out.append("")
     return out
 
@@ -318,7 +319,7 @@ def main():
     ap.add_argument("--commit", default="?")
     ap.add_argument("--curves", default="")
     ap.add_argument("--table-runs", default="")
-    a = ap.parse_args()
+    a = ap.parse_intermixed_args()
     if a.mode == "curves":
         print("\n".join(curves(a.files, a.commit, a.table_runs)))
         return
