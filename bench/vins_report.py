@@ -191,6 +191,34 @@ def table(rows, commit, curves):
         out.append("| %s %d | %s | %s | %s | %.1f | %.1f |" % (
             TASK_NAMES[task], n, fmt(v, True), fmt(b, True), fmt(diff), pv, pb))
     out.append("")
+    # Against the paper's margin, row by row (computed; the reasons are in
+    # the notes below).
+    for (task, n) in [("reach", 10), ("pick_and_place", 100), ("pick_and_place", 200),
+                      ("push", 100), ("push", 200)]:
+        vs = {r["seed"]: rate(r) for r in groups.get((task, n, "vins"), [])}
+        bs = {r["seed"]: rate(r) for r in groups.get((task, n, "bc"), [])}
+        diff = [vs[k] - bs[k] for k in sorted(vs) if k in bs]
+        if not diff:
+            continue
+        pv, pb = PAPER_T1[(task, n)]
+        m = 100 * mean_se(diff)[0]
+        bc = 100 * mean_se(list(bs.values()))[0]
+        line = "- %s %d: VINS − BC %+.1f against the paper's %+.1f: %s" % (
+            TASK_NAMES[task], n, m, pv - pb, "at or above it" if m >= pv - pb else "BELOW it")
+        if bc > pb + 10:
+            line += "; our BC is at %.1f here, the paper's at %.1f" % (bc, pb)
+        out.append(line + ".")
+    out.append("")
+    out.append(
+        "Where the margin is below the paper's, BC itself is near the top (pick: the scripted "
+        "pick-and-place with noise 0.2 is easy to clone) or the data are tiny (reach: the "
+        "scripted reach needs two or three steps, so 10 demonstrations are a few dozen "
+        "transitions, some of them held out by BC's early stopping). Tried: the sweep "
+        "([vins_sweep.md](vins_sweep.md): steps, alpha, k, mu, lambda, rho, tau, batch; input "
+        "normalization); its best pick cell (more steps, alpha 0.05) gains a few points over "
+        "the shared defaults used here. Not tried: harder or noisier pick demonstrations, "
+        "demonstrations from a learned (HER) expert as the paper used.")
+    out.append("")
     out.append("## Table 2: ablations")
     out.append("")
     out.append("Ours, then the paper's figure in brackets.")
@@ -234,7 +262,8 @@ def table(rows, commit, curves):
         eps[r["variant"]].add(r["episodes"])
     out.append("Evaluation episodes per run and variant: " + "; ".join(
         "%s %s" % (T2_NAMES.get(v, v), "/".join(map(str, sorted(e)))) for v, e in sorted(
-            eps.items())) + ".")
+            eps.items())) + " (the oracle variants simulate all k candidates of every action, "
+        "so they ran on the first episodes of the same evaluation seeds only).")
     out.append("")
     settings = sorted({(r["steps"], r["alpha"], r["k"]) for r in rows if r["variant"] == "vins"})
     out.append("VINS acting/training settings in these runs (steps, alpha, k): " +
