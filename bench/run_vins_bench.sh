@@ -10,6 +10,8 @@
 #   bench/run_vins_bench.sh [BUILD_DIR] (default build/bench)
 #   SEEDS="0 1 2 3 4" JOBS=2 EPISODES=500 ORACLE_EPISODES=100 (defaults)
 #   CELLS="push:100 pick_and_place:100 reach:10 push:200 pick_and_place:200"
+#   TUNED="pick_and_place:100:steps=10000,alpha=0.05" (cells rerun with a
+#   task's own settings, bc and vins only; TUNED="" for none)
 #   Runs are kept in RUNS_DIR (default BUILD_DIR/vins_runs/table) and not
 #   rerun while they exist; the table covers every run there.
 set -euo pipefail
@@ -20,6 +22,8 @@ JOBS="${JOBS:-2}"
 EPISODES="${EPISODES:-500}"
 ORACLE_EPISODES="${ORACLE_EPISODES:-100}"
 CELLS="${CELLS:-push:100 pick_and_place:100 reach:10 push:200 pick_and_place:200}"
+# TASK:N:key=value,... (docs/results/vins_sweep.md's best pick cell)
+TUNED="${TUNED:-pick_and_place:100:steps=10000,alpha=0.05}"
 OUT="$ROOT/docs/results/vins.md"
 # shellcheck source=bench/vins_common.sh
 . "$ROOT/bench/vins_common.sh"
@@ -41,6 +45,24 @@ for cell in $CELLS; do
     echo "$BUILD/bench/vins_bench --env '$(task_env "$task")' --demos $demos --seed $s" \
       "--episodes $EPISODES --oracle-episodes $ORACLE_EPISODES --no-bc-alpha 1" \
       "--variants $variants $cargs > $out.tmp && mv $out.tmp $out" >>"$jobs_file"
+  done
+done
+# Per-task settings: a cell run again with the sweep's best settings for its
+# task (bc and vins only), reported apart from the shared-default tables.
+for cell in $TUNED; do
+  task="${cell%%:*}"
+  rest="${cell#*:}"
+  n="${rest%%:*}"
+  kvs="${rest#*:}"
+  for s in $SEEDS; do
+    out="$RUNS_DIR/${task}_${n}_tuned_seed$s.jsonl"
+    [ -s "$out" ] && continue
+    demos="$(demos_file "$BUILD" "$DEMOS_DIR" "$task" "$n" "$s")"
+    cargs=""
+    for kv in $(task_fields "$task") ${kvs//,/ }; do cargs+=" --config $kv"; done
+    echo "$BUILD/bench/vins_bench --env '$(task_env "$task")' --demos $demos --seed $s" \
+      "--episodes $EPISODES --variants bc,vins $cargs" \
+      "| sed 's/^{/{\"setting\":\"$kvs\",/' > $out.tmp && mv $out.tmp $out" >>"$jobs_file"
   done
 done
 run_jobs run_vins_bench "$jobs_file"

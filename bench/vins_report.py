@@ -157,6 +157,8 @@ def sweep(rows, base, commit):
 
 
 def table(rows, commit, curves):
+    tuned = [r for r in rows if r.get("setting")]
+    rows = [r for r in rows if not r.get("setting")]
     out = header("VINS results", "bench/run_vins_bench.sh", commit, rows)
     noise = ",".join(sorted({r["noise"] for r in rows}))
     out.append(
@@ -215,9 +217,9 @@ def table(rows, commit, curves):
         "scripted reach needs two or three steps, so 10 demonstrations are a few dozen "
         "transitions, some of them held out by BC's early stopping). Tried: the sweep "
         "([vins_sweep.md](vins_sweep.md): steps, alpha, k, mu, lambda, rho, tau, batch; input "
-        "normalization); its best pick cell (more steps, alpha 0.05) gains a few points over "
-        "the shared defaults used here. Not tried: harder or noisier pick demonstrations, "
-        "demonstrations from a learned (HER) expert as the paper used.")
+        "normalization); the sweep's best pick settings, run on the same datasets, are under "
+        "Per-task settings below. Not tried: harder pick demonstrations, demonstrations from a "
+        "learned (HER) expert as the paper used.")
     out.append("")
     out.append("## Table 2: ablations")
     out.append("")
@@ -271,6 +273,24 @@ def table(rows, commit, curves):
                ", ".join(sorted({"%g" % r["alpha"] for r in rows if r["variant"] in
                                  ("no_bc", "oracle_no_bc")})) + " around 0.")
     out.append("")
+    if tuned:
+        out.append("## Per-task settings")
+        out.append("")
+        out.append("Cells run again with their task's best settings from the sweep (chosen on "
+                   "the sweep's evaluation seeds), same datasets and evaluation episodes:")
+        out.append("")
+        out.append("| task | settings | VINS | BC | VINS − BC (paired) |")
+        out.append("|---|---|---|---|---|")
+        cells = sorted({(r["task"], r["n"], r["setting"]) for r in tuned})
+        for (task, n, setting) in cells:
+            rs = [r for r in tuned if (r["task"], r["n"], r["setting"]) == (task, n, setting)]
+            vs = {r["seed"]: rate(r) for r in rs if r["variant"] == "vins"}
+            bs = {r["seed"]: rate(r) for r in rs if r["variant"] == "bc"}
+            diff = [vs[k] - bs[k] for k in sorted(vs) if k in bs]
+            out.append("| %s %d | `%s` | %s | %s | %s |" % (
+                TASK_NAMES[task], n, setting, fmt(list(vs.values()), True),
+                fmt(list(bs.values()), True), fmt(diff)))
+        out.append("")
     if curves and os.path.exists(curves):
         out.extend(open(curves).read().splitlines())
         out.append("")
