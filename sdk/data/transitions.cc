@@ -71,4 +71,40 @@ void EpochSampler::restore(std::vector<uint32_t> order, size_t pos) {
   pos_ = pos;
 }
 
+void Transitions::append(const Transitions& t) {
+  const Eigen::Index n0 = static_cast<Eigen::Index>(size()),
+                     n = static_cast<Eigen::Index>(t.size());
+  if (n0 == 0 && obs.rows() == 0) {
+    obs_dim = t.obs_dim;
+    act_dim = t.act_dim;
+    obs.resize(obs_dim, 0);
+    next_obs.resize(obs_dim, 0);
+    act.resize(act_dim, 0);
+  }
+  if (t.obs_dim != obs_dim || t.act_dim != act_dim)
+    fail(LFD_E_DIMENSION, "transitions of %u/%u obs/action dims cannot join ones of %u/%u",
+         t.obs_dim, t.act_dim, obs_dim, act_dim);
+  if (t.obs.rows() != obs_dim || t.next_obs.rows() != obs_dim || t.act.rows() != act_dim ||
+      t.obs.cols() != n || t.next_obs.cols() != n || t.act.cols() != n ||
+      t.terminal.size() != static_cast<size_t>(n))
+    fail(LFD_E_DIMENSION, "transitions to append have inconsistent matrix shapes");
+  if (n == 0) return;
+  auto grow = [&](Eigen::MatrixXf& dst, const Eigen::MatrixXf& src) {
+    dst.conservativeResize(dst.rows(), n0 + n);
+    dst.rightCols(n) = src;
+  };
+  grow(obs, t.obs);
+  grow(act, t.act);
+  grow(next_obs, t.next_obs);
+  rew.conservativeResize(n0 + n);
+  rew.tail(n) = t.rew;
+  terminal.insert(terminal.end(), t.terminal.begin(), t.terminal.end());
+  const uint32_t ep0 = num_episodes();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    level.push_back(t.level.empty() ? 0 : t.level[i]);
+    episode.push_back(ep0 + (t.episode.empty() ? 0 : t.episode[i]));
+    step.push_back(t.step.empty() ? 0 : t.step[i]);
+  }
+}
+
 }  // namespace lfd

@@ -29,6 +29,11 @@ struct Transitions {
   // Flattens the complete episodes of every dataset, in order.
   static Transitions from(const std::vector<Dataset>& datasets);
   uint32_t num_episodes() const { return episode.empty() ? 0 : episode.back() + 1; }
+  // Appends t's columns (an empty *this takes t's dimensions). t's episode
+  // numbers continue after this one's; empty level/episode/step vectors in t
+  // count as 0. LFD_E_DIMENSION when the dimensions or t's column counts
+  // disagree (nothing is appended then).
+  void append(const Transitions& t);
 };
 
 // Copies the columns `idx` of src into dst (resized to rows x idx.size()).

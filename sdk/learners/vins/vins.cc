@@ -294,28 +294,7 @@ void VinsLearner::append_transitions(const Transitions& t) {
   if (t.obs_dim != data_.obs_dim || t.act_dim != data_.act_dim)
     fail(LFD_E_DIMENSION, "%s: transitions of %u/%u obs/action dims, the buffer holds %u/%u",
          kOwner, t.obs_dim, t.act_dim, data_.obs_dim, data_.act_dim);
-  const Eigen::Index n0 = static_cast<Eigen::Index>(data_.size()),
-                     n = static_cast<Eigen::Index>(t.size());
-  if (n == 0) return;
-  if (t.obs.cols() != n || t.next_obs.cols() != n || t.act.cols() != n ||
-      t.terminal.size() != static_cast<size_t>(n))
-    fail(LFD_E_DIMENSION, "%s: append_transitions got inconsistent column counts", kOwner);
-  auto grow = [&](Eigen::MatrixXf& dst, const Eigen::MatrixXf& src) {
-    dst.conservativeResize(dst.rows(), n0 + n);
-    dst.rightCols(n) = src;
-  };
-  grow(data_.obs, t.obs);
-  grow(data_.act, t.act);
-  grow(data_.next_obs, t.next_obs);
-  data_.rew.conservativeResize(n0 + n);
-  data_.rew.tail(n) = t.rew;
-  data_.terminal.insert(data_.terminal.end(), t.terminal.begin(), t.terminal.end());
-  const uint32_t ep0 = data_.num_episodes();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    data_.level.push_back(t.level.empty() ? 0 : t.level[i]);
-    data_.episode.push_back(ep0 + (t.episode.empty() ? 0 : t.episode[i]));
-    data_.step.push_back(t.step.empty() ? 0 : t.step[i]);
-  }
+  data_.append(t);
 }
 
 void VinsLearner::train_value_model(uint64_t n, bool negative_sampling) {

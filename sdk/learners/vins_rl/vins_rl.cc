@@ -37,30 +37,6 @@ Transitions empty_transitions(uint32_t obs_dim, uint32_t act_dim, size_t n) {
   return t;
 }
 
-// Appends src's columns to dst (dst empty or of src's dimensions).
-void append(const Transitions& src, Transitions* dst) {
-  if (dst->size() == 0) {
-    *dst = src;
-    return;
-  }
-  const Eigen::Index n = static_cast<Eigen::Index>(dst->size());
-  const Eigen::Index m = static_cast<Eigen::Index>(src.size());
-  dst->obs.conservativeResize(Eigen::NoChange, n + m);
-  dst->obs.rightCols(m) = src.obs;
-  dst->next_obs.conservativeResize(Eigen::NoChange, n + m);
-  dst->next_obs.rightCols(m) = src.next_obs;
-  dst->act.conservativeResize(Eigen::NoChange, n + m);
-  dst->act.rightCols(m) = src.act;
-  dst->rew.conservativeResize(n + m);
-  dst->rew.tail(m) = src.rew;
-  dst->terminal.insert(dst->terminal.end(), src.terminal.begin(), src.terminal.end());
-  dst->level.insert(dst->level.end(), src.level.begin(), src.level.end());
-  // Episode numbers continue over the appended blocks (as the buffer numbers them).
-  const uint32_t ep0 = dst->num_episodes();
-  for (uint32_t e : src.episode) dst->episode.push_back(ep0 + e);
-  dst->step.insert(dst->step.end(), src.step.begin(), src.step.end());
-}
-
 // The first n columns of t.
 void keep_first(size_t n, Transitions* t) {
   const Eigen::Index c = static_cast<Eigen::Index>(n);
@@ -253,7 +229,7 @@ TrainReport VinsRlLearner::stage(ProgressReporter& progress) {
     curve_.pause_clock();
     throw;
   }
-  append(t, &collected_);
+  collected_.append(t);
   env_steps_ += n;
   ++stages_;
   ++iteration_;
