@@ -227,20 +227,18 @@ void VinsLearner::ensure_prepared() {
     moments(shoot_.model_idx[j], true, &mean, &var);
     d_inv_[j] = inv_std(var);
   }
+  std::vector<double> v_var(dv);
   for (uint32_t j = 0; j < dv; ++j) {
-    double mean, var;
-    moments(value_idx_[j], false, &mean, &var);
+    double mean;
+    moments(value_idx_[j], false, &mean, &v_var[j]);
     if (normalize_) v_mean_[j] = static_cast<float>(mean);
-    v_inv_[j] = inv_std(var);
+    v_inv_[j] = inv_std(v_var[j]);
   }
-  // s~ = s + N(0, rho Sigma), in the value's (normalized) input units.
+  // s~ = s + N(0, rho Sigma), in the value's (normalized) input units; the
+  // perturbed coordinates are value coordinates.
   perturb_std_.clear();
-  for (size_t q = 0; q < perturb_idx_.size(); ++q) {
-    double mean, var;
-    moments(perturb_idx_[q], false, &mean, &var);
-    perturb_std_.push_back(static_cast<float>(std::sqrt(rho_ * var)) *
-                           v_inv_[perturb_in_value_[q]]);
-  }
+  for (uint32_t q : perturb_in_value_)
+    perturb_std_.push_back(static_cast<float>(std::sqrt(rho_ * v_var[q])) * v_inv_[q]);
   rng_.seed_with(seed_ ^ 0x5649'4E53'0000'0001ull);
   nn::MlpSpec vs;
   vs.input_dim = dv;
@@ -274,6 +272,10 @@ void VinsLearner::refresh_acting() const {
   in_scale.head(dm) = m_inv_;
   in_shift.head(dm) = -m_mean_.cwiseProduct(m_inv_);
   act_m_ = nn::fold_affine(m_, in_scale, in_shift, d_inv_.cwiseInverse(), nn::Vector::Zero(dm));
+  for (int zero = 0; zero < 2; ++zero) {
+    act_params_[zero] = shoot_;
+    act_params_[zero].zero_base = zero != 0;
+  }
   acting_at_ = steps_;
 }
 
@@ -308,10 +310,8 @@ void VinsLearner::act(const float* obs, float* act, bool zero_base, Rng* rng) co
   thread_local std::vector<float> base;
   base.assign(act_dim_, 0.0f);
   if (!zero_base) bc_policy_->act(obs, base.data());
-  VinsShootParams p = shoot_;
-  p.zero_base = zero_base;
-  vins_shoot(p, act_v_, act_m_, bc_policy_->snapshot().act_space, obs, data_.obs_dim, base.data(),
-             act, rng);
+  vins_shoot(act_params_[zero_base ? 1 : 0], act_v_, act_m_, bc_policy_->snapshot().act_space,
+             obs, data_.obs_dim, base.data(), act, rng);
 }
 
 nn::Vector VinsLearner::value_of(const nn::Matrix& obs) const {

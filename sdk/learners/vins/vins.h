@@ -117,6 +117,7 @@ class VinsLearner : public Learner {
   double td_loss_ = NAN, ns_loss_ = NAN, model_loss_ = NAN;
   // Acting copies (raw units) and the BC policy, rebuilt when stale.
   mutable nn::Mlp act_v_, act_m_;
+  mutable VinsShootParams act_params_[2];  // shoot_ around BC [0] and around 0 [1]
   mutable uint64_t acting_at_ = UINT64_MAX;
   mutable std::unique_ptr<Policy> bc_policy_;
   // Scratch.
