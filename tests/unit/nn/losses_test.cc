@@ -13,6 +13,30 @@ using testing::fd_rel_error_of_wrong;
 using testing::kFdTol;
 using testing::random_matrix;
 
+// A loss's gradient against finite differences on random predictions and
+// targets, without and with per-sample weights (one weight zero, whose
+// sample must get no gradient); the check must also reject a wrong gradient.
+template <typename Loss>
+void expect_gradient_matches_fd(Loss loss, uint64_t seed) {
+  Rng rng(seed);
+  Matrix p = random_matrix(3, 5, rng);
+  const Matrix t = random_matrix(3, 5, rng);
+  Vector w(5);
+  w << 0.5f, 2.0f, 0.0f, 1.0f, 3.0f;
+  const Vector* no_weights = nullptr;
+  for (const Vector* wp : {no_weights, static_cast<const Vector*>(&w)}) {
+    Matrix g;
+    loss(p, t, wp, &g);
+    auto f = [&] { return static_cast<double>(loss(p, t, wp, nullptr)); };
+    EXPECT_LT(fd_rel_error(p.data(), p.size(), f, g.data()), kFdTol);
+    EXPECT_GT(fd_rel_error_of_wrong(p.data(), p.size(), f, g.data()), kFdTol);
+    // A zero-weight sample gets no gradient.
+    if (wp) {
+      EXPECT_EQ(g.col(2).cwiseAbs().maxCoeff(), 0.0f);
+    }
+  }
+}
+
 TEST(MseLoss, ValueIsMeanOverDimsAndBatch) {
   Matrix p(2, 2), t(2, 2);
   p << 1, 2, 3, 4;
@@ -28,23 +52,7 @@ TEST(MseLoss, ValueIsMeanOverDimsAndBatch) {
 }
 
 TEST(MseLoss, GradientMatchesFiniteDifferences) {
-  Rng rng(1);
-  Matrix p = random_matrix(3, 5, rng);
-  const Matrix t = random_matrix(3, 5, rng);
-  Vector w(5);
-  w << 0.5f, 2.0f, 0.0f, 1.0f, 3.0f;
-  const Vector* no_weights = nullptr;
-  for (const Vector* wp : {no_weights, static_cast<const Vector*>(&w)}) {
-    Matrix g;
-    mse_loss(p, t, wp, &g);
-    auto f = [&] { return static_cast<double>(mse_loss(p, t, wp, nullptr)); };
-    EXPECT_LT(fd_rel_error(p.data(), p.size(), f, g.data()), kFdTol);
-    EXPECT_GT(fd_rel_error_of_wrong(p.data(), p.size(), f, g.data()), kFdTol);
-  }
-  // A zero-weight sample gets no gradient.
-  Matrix g;
-  mse_loss(p, t, &w, &g);
-  EXPECT_EQ(g.col(2).cwiseAbs().maxCoeff(), 0.0f);
+  expect_gradient_matches_fd(mse_loss, 1);
 }
 
 TEST(MseLoss, UniformWeightsEqualNoWeights) {
@@ -72,19 +80,7 @@ TEST(L2NormLoss, ValueIsMeanEuclideanDistanceNotMse) {
 }
 
 TEST(L2NormLoss, GradientMatchesFiniteDifferences) {
-  Rng rng(4);
-  Matrix p = random_matrix(3, 5, rng);
-  const Matrix t = random_matrix(3, 5, rng);
-  Vector w(5);
-  w << 0.5f, 2.0f, 0.0f, 1.0f, 3.0f;
-  const Vector* no_weights = nullptr;
-  for (const Vector* wp : {no_weights, static_cast<const Vector*>(&w)}) {
-    Matrix g;
-    l2_norm_loss(p, t, wp, &g);
-    auto f = [&] { return static_cast<double>(l2_norm_loss(p, t, wp, nullptr)); };
-    EXPECT_LT(fd_rel_error(p.data(), p.size(), f, g.data()), kFdTol);
-    EXPECT_GT(fd_rel_error_of_wrong(p.data(), p.size(), f, g.data()), kFdTol);
-  }
+  expect_gradient_matches_fd(l2_norm_loss, 4);
   try {
     l2_norm_loss(Matrix::Zero(2, 3), Matrix::Zero(3, 2), nullptr, nullptr);
     FAIL() << "shape mismatch accepted";
