@@ -193,21 +193,6 @@ double load_double(const LearnerState& st, const std::string& key, const std::st
   return v;
 }
 
-void seed_obs_stats(rl::Collector* col, const nn::Matrix& obs) {
-  // The collector keeps its statistics to itself; its checkpoint entries are
-  // the exact state, so go through them rather than widen its interface.
-  LearnerState st;
-  col->save(&st, "");
-  RunningNormalizer os;
-  os.set_state(st.doubles["obs_stats"]);
-  if (static_cast<Eigen::Index>(os.dim()) != obs.rows())
-    fail(LFD_E_DIMENSION, "seed_obs_stats: observations have %lld values, the collector %u",
-         static_cast<long long>(obs.rows()), os.dim());
-  os.update(obs.data(), static_cast<uint64_t>(obs.cols()));  // columns are the rows it wants
-  st.doubles["obs_stats"] = os.state();
-  col->load(st, "");
-}
-
 void summarize_episodes(const rl::RolloutEpisodes& eps, double* last_return, CurveRow* row) {
   if (eps.returns.empty()) return;
   double sum = 0;
@@ -288,7 +273,7 @@ bool ActorCriticLearner::prepare_model() {
     const Transitions t = Transitions::from(demos_);
     // The cloned policy sees its inputs normalized as the rollouts will
     // normalize them: by statistics that start from the demonstrations.
-    if (set_.collector.normalize_obs) seed_obs_stats(&col, t.obs);
+    if (set_.collector.normalize_obs) col.seed_obs_stats(t.obs);
     const BcInitData d = bc_init_data(t, shape.act_space,
                                       set_.collector.normalize_obs ? &col.obs_stats() : nullptr);
     stats = bc_init_train(set_.bc_init, d, set_.seed, &ac, owner_);

@@ -97,10 +97,6 @@ std::array<uint64_t, 6> load_rng(const LearnerState& st, const std::string& key,
 void save_double(double v, const std::string& key, LearnerState* st);
 double load_double(const LearnerState& st, const std::string& key, const std::string& algorithm);
 
-// Adds the raw observations `obs` (obs_dim x N) to the collector's
-// observation statistics, as if the policy had seen them (bc_init seeds the
-// normalizer with the demonstrations this way).
-void seed_obs_stats(rl::Collector* col, const nn::Matrix& obs);
 
 // The episodes a rollout ended: their mean raw return into *last_return
 // (unchanged when none ended) and the curve row's train_return /

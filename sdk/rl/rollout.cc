@@ -155,6 +155,13 @@ void Collector::collect(VecEnv& vec, const ActorCritic& ac, uint64_t k, Rng& rng
   }
 }
 
+void Collector::seed_obs_stats(const nn::Matrix& obs) {
+  if (static_cast<Eigen::Index>(obs_stats_.dim()) != obs.rows())
+    fail(LFD_E_DIMENSION, "seed_obs_stats: observations have %lld values, the collector %u",
+         static_cast<long long>(obs.rows()), obs_stats_.dim());
+  obs_stats_.update(obs.data(), static_cast<uint64_t>(obs.cols()));  // columns are its rows
+}
+
 void Collector::save(LearnerState* st, const std::string& p) const {
   st->doubles[p + "obs_stats"] = obs_stats_.state();
   st->doubles[p + "return_stats"] = ret_stats_.state();

@@ -80,6 +80,10 @@ class Collector {
                RolloutEpisodes* episodes);
 
   const RunningNormalizer& obs_stats() const { return obs_stats_; }
+  // Adds raw observations (obs_dim x N) to the observation statistics, as if
+  // the policy had seen them (BC initialization seeds them with the
+  // demonstrations). LFD_E_DIMENSION for another row count.
+  void seed_obs_stats(const nn::Matrix& obs);
   const RunningNormalizer& return_stats() const { return ret_stats_; }
   const CollectorOptions& options() const { return opt_; }
   uint32_t num_envs() const { return num_envs_; }

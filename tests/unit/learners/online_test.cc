@@ -36,23 +36,6 @@ TEST(OnlineTest, SettingsReadTheSharedKeysAndCheckThreads) {
   EXPECT_EQ(sb.bc_init.batch, 32u);
 }
 
-TEST(OnlineTest, SeedObsStatsAddsExactlyTheGivenObservations) {
-  rl::CollectorOptions co;
-  co.obs_clip = 5.0;
-  rl::Collector col(co, 2, 1, 0);
-  nn::Matrix obs(2, 3);
-  obs << 1, 2, 3,
-         -4, 0, 10;
-  seed_obs_stats(&col, obs);
-  RunningNormalizer want(2, 5.0);
-  want.update(obs.data(), 3);  // columns are the normalizer's rows
-  EXPECT_EQ(col.obs_stats().state(), want.state());
-  EXPECT_DOUBLE_EQ(col.obs_stats().mean()[1], 2.0);
-  seed_obs_stats(&col, obs);
-  EXPECT_EQ(col.obs_stats().count(), 6.0);
-  EXPECT_EQ(code_of([&] { seed_obs_stats(&col, nn::Matrix(3, 1)); }), LFD_E_DIMENSION);
-}
-
 TEST(OnlineTest, ModelRoundTripsAndRefusesOtherHiddenLayers) {
   rl::ActorCriticSpec net;
   net.obs_dim = 3;

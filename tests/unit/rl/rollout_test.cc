@@ -6,9 +6,12 @@
 #include <memory>
 
 #include "core/error.h"
+#include "unit/status_of.h"
 
 namespace lfd::rl {
 namespace {
+
+using lfd::testing::code_of;
 
 std::unique_ptr<VecEnv> make_vec(const std::string& spec, uint32_t n, uint32_t threads) {
   std::vector<std::unique_ptr<Env>> envs;
@@ -293,6 +296,23 @@ TEST(RolloutTest, RejectsMismatchedVectorEnv) {
   RolloutEpisodes eps;
   EXPECT_THROW(c.collect(*vec, ac, 0, rng, &buf, &eps), Error);
   EXPECT_THROW(Collector(opts(0), 3, 1, 0), Error);
+}
+
+TEST(CollectorTest, SeedObsStatsAddsExactlyTheGivenObservations) {
+  CollectorOptions co;
+  co.obs_clip = 5.0;
+  Collector col(co, 2, 1, 0);
+  nn::Matrix obs(2, 3);
+  obs << 1, 2, 3,
+         -4, 0, 10;
+  col.seed_obs_stats(obs);
+  RunningNormalizer want(2, 5.0);
+  want.update(obs.data(), 3);  // columns are the normalizer's rows
+  EXPECT_EQ(col.obs_stats().state(), want.state());
+  EXPECT_DOUBLE_EQ(col.obs_stats().mean()[1], 2.0);
+  col.seed_obs_stats(obs);
+  EXPECT_EQ(col.obs_stats().count(), 6.0);
+  EXPECT_EQ(code_of([&] { col.seed_obs_stats(nn::Matrix(3, 1)); }), LFD_E_DIMENSION);
 }
 
 }  // namespace
