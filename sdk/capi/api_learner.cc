@@ -1,6 +1,7 @@
 // lfd_learner_*.
 #include "capi/objects.h"
 #include "data/checkpoint_io.h"
+#include "learners/learner_registry.h"
 
 using namespace lfd;
 using namespace lfd::capi;

@@ -1,6 +1,6 @@
 // lfd_policy_*.
 #include "capi/objects.h"
-#include "learners/learner.h"
+#include "learners/learner_registry.h"
 #include "data/policy_io.h"
 
 using namespace lfd;

@@ -1,6 +1,7 @@
 // A learner's complete state as plain data, stored in a .lfdc file
-// (schemas/checkpoint.fbs). Learners put whatever they need into named
-// slots; the format knows nothing of any learner.
+// (schemas/checkpoint.fbs). Learners fill and read the named slots through
+// StateArchive (data/state_archive.h); the format knows nothing of any
+// learner.
 #ifndef LFD_SDK_DATA_CHECKPOINT_H_
 #define LFD_SDK_DATA_CHECKPOINT_H_
 
@@ -26,19 +27,6 @@ struct LearnerState {
   std::map<std::string, std::string> strings;
   std::vector<Dataset> datasets;                    // demonstrations held
 };
-
-// A learner that holds another learner (vins holds bc, vins_rl holds vins)
-// stores the inner state's slots in its own under a name prefix.
-// nest_state copies inner's networks, floats, doubles, u64s and strings into
-// *outer with `prefix` before each name (not its algorithm, config or
-// datasets); unnest_state returns the slots of `outer` whose names start with
-// `prefix`, the prefix removed, with the given algorithm, config and
-// datasets.
-void nest_state(const LearnerState& inner, const std::string& prefix, LearnerState* outer);
-LearnerState unnest_state(const LearnerState& outer, const std::string& prefix,
-                          const std::string& algorithm,
-                          const std::map<std::string, std::string>& config,
-                          const std::vector<Dataset>& datasets);
 
 }  // namespace lfd
 

@@ -42,6 +42,9 @@ class Dataset {
 
   std::vector<ObsField>& fields() { return fields_; }
   const std::vector<ObsField>& fields() const { return fields_; }
+  // The env spec the episodes were recorded on ("mujoco:push"), "" unknown.
+  const std::string& env() const { return env_; }
+  void set_env(std::string env) { env_ = std::move(env); }
   std::map<std::string, std::string>& metadata() { return metadata_; }
   const std::map<std::string, std::string>& metadata() const { return metadata_; }
 
@@ -79,6 +82,7 @@ class Dataset {
   uint32_t obs_dim_ = 0;
   ActionSpace act_space_;
   std::vector<ObsField> fields_;
+  std::string env_;
   std::map<std::string, std::string> metadata_;
   std::vector<Episode> episodes_;
   bool open_ = false;

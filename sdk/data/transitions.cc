@@ -1,5 +1,7 @@
 #include "data/transitions.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 
 namespace lfd {
@@ -65,10 +67,25 @@ size_t EpochSampler::next(size_t n, const uint32_t** out) {
   return k;
 }
 
-void EpochSampler::restore(std::vector<uint32_t> order, size_t pos) {
-  if (pos > order.size()) fail(LFD_E_FORMAT, "sampler position %zu beyond %zu", pos, order.size());
+void EpochSampler::describe(StateArchive& ar, const std::string& order_key,
+                            const std::string& pos_key) {
+  std::vector<uint32_t> order = order_;
+  uint64_t pos = pos_;
+  ar.item(order_key, order);
+  ar.item(pos_key, pos);
+  if (ar.saving()) return;
+  if (!order.empty()) {
+    std::vector<uint32_t> a = order, b = pool_;
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    if (a != b)
+      ar.reject("'%s' is not an order of the %zu sampled items", order_key.c_str(), pool_.size());
+  }
+  if (pos > order.size())
+    ar.reject("'%s' is %llu, beyond the %zu items of the epoch", pos_key.c_str(),
+              static_cast<unsigned long long>(pos), order.size());
   order_ = std::move(order);
-  pos_ = pos;
+  pos_ = static_cast<size_t>(pos);
 }
 
 void Transitions::append(const Transitions& t) {

@@ -11,6 +11,7 @@
 
 #include "core/rng.h"
 #include "data/dataset.h"
+#include "data/state_archive.h"
 
 namespace lfd {
 
@@ -51,10 +52,12 @@ class EpochSampler {
   size_t next(size_t n, const uint32_t** out);
   bool epoch_done() const { return pos_ >= order_.size(); }
   size_t pool_size() const { return pool_.size(); }
-  // For checkpoints.
   const std::vector<uint32_t>& order() const { return order_; }
   size_t position() const { return pos_; }
-  void restore(std::vector<uint32_t> order, size_t pos);
+  // The epoch's order and position as two entries of a learner's state.
+  // Loading: the order must be empty or a permutation of the pool, the
+  // position within it (LFD_E_FORMAT otherwise).
+  void describe(StateArchive& ar, const std::string& order_key, const std::string& pos_key);
 
  private:
   std::vector<uint32_t> pool_, order_;

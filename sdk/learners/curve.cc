@@ -195,27 +195,15 @@ void CurveRecorder::record(const Env& env, const CurveRow& row,
   if (due) next_eval_ = (row.steps / opt_.eval_every + 1) * opt_.eval_every;
 }
 
-void CurveRecorder::save(LearnerState* state, const std::string& prefix) const {
-  state->u64s[prefix + "curve_counters"] = {next_eval_, last_steps_};
-  state->doubles[prefix + "curve_wall_seconds"] = {wall_seconds()};
-}
-
-void CurveRecorder::load(const LearnerState& state, const std::string& prefix) {
-  const std::string ck = prefix + "curve_counters", wk = prefix + "curve_wall_seconds";
-  const auto c = state.u64s.find(ck);
-  if (c == state.u64s.end()) fail(LFD_E_FORMAT, "checkpoint has no entry '%s'", ck.c_str());
-  if (c->second.size() != 2) {
-    fail(LFD_E_FORMAT, "checkpoint entry '%s' has %zu values; expected 2", ck.c_str(),
-         c->second.size());
-  }
-  const auto w = state.doubles.find(wk);
-  if (w == state.doubles.end()) fail(LFD_E_FORMAT, "checkpoint has no entry '%s'", wk.c_str());
-  if (w->second.size() != 1 || !std::isfinite(w->second[0]) || w->second[0] < 0) {
-    fail(LFD_E_FORMAT, "checkpoint entry '%s' must hold one finite time >= 0", wk.c_str());
-  }
-  next_eval_ = c->second[0];
-  last_steps_ = c->second[1];
-  wall_before_ = w->second[0];
+void CurveRecorder::describe(StateArchive& ar) {
+  ar.pack("curve_counters", next_eval_, last_steps_);
+  std::vector<double> wall;
+  if (ar.saving()) wall = {wall_seconds()};
+  ar.item("curve_wall_seconds", wall, 1);
+  if (ar.saving()) return;
+  if (!std::isfinite(wall[0]) || wall[0] < 0)
+    ar.reject("'curve_wall_seconds' must hold one finite time >= 0");
+  wall_before_ = wall[0];
   clock_running_ = false;
   truncate_pending_ = true;
   truncate_after_ = last_steps_;

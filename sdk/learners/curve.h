@@ -17,8 +17,8 @@
 // evaluation cells. Evaluation never touches the learner's RNG or envs, so a
 // curve changes nothing in training (and checkpoint resume stays bit-exact).
 //
-// Resume: save()/load() keep the next evaluation step and the wall time so
-// far. The first row written after load() rewrites the file keeping only the
+// Resume: describe() keeps the next evaluation step and the wall time so
+// far. The first row written after loading rewrites the file keeping only the
 // rows with steps <= the steps at load time (the rows an interrupted run
 // wrote after its checkpoint are dropped), so a resumed run's file is the
 // uninterrupted run's file up to wall time.
@@ -34,7 +34,7 @@
 #include <vector>
 
 #include "core/config.h"
-#include "data/checkpoint.h"
+#include "data/state_archive.h"
 #include "data/policy_snapshot.h"
 #include "env/env.h"
 
@@ -86,10 +86,10 @@ class CurveRecorder {
   void record(const Env& env, const CurveRow& row,
               const std::function<PolicySnapshot()>& policy);
 
-  // Into/from state under keys starting with `prefix`.
-  void save(LearnerState* state, const std::string& prefix) const;
-  // Throws LFD_E_FORMAT for missing or mis-sized entries.
-  void load(const LearnerState& state, const std::string& prefix);
+  // The next evaluation step, the last row's steps and the wall time so far
+  // as state entries ("curve_counters", "curve_wall_seconds"). Loading
+  // (LFD_E_FORMAT for bad entries) makes the next row rewrite the file.
+  void describe(StateArchive& ar);
 
  private:
   // Implementation-defined (owned by curve.cc).
@@ -104,7 +104,7 @@ class CurveRecorder {
   bool clock_running_ = false;
   std::chrono::steady_clock::time_point clock_start_;
   bool header_written_ = false;
-  bool truncate_pending_ = false;    // set by load()
+  bool truncate_pending_ = false;    // set by loading
   uint64_t truncate_after_ = 0;      // keep rows with steps <= this
   uint64_t last_steps_ = 0;          // steps of the last row written
   std::string eval_env_name_;

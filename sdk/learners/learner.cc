@@ -29,6 +29,16 @@ void Learner::add_demonstrations(const Dataset& ds) {
   demos_.push_back(std::move(copy));
 }
 
+LearnerState Learner::save_state() const {
+  LearnerState st;
+  st.algorithm = algorithm();
+  st.config = resolved_;
+  StateArchive ar = StateArchive::saving(&st);
+  // Saving only reads the members describe_state names.
+  const_cast<Learner*>(this)->describe_state(ar);
+  return st;
+}
+
 void Learner::train(uint64_t budget, lfd_progress_fn fn, void* user) {
   if (budget == 0) budget = default_budget();
   const uint64_t start = steps_done();

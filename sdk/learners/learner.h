@@ -1,11 +1,9 @@
-// The interface every learner implements, and the registry that maps
-// algorithm names to learners.
+// The interface every learner implements.
 #ifndef LFD_SDK_LEARNERS_LEARNER_H_
 #define LFD_SDK_LEARNERS_LEARNER_H_
 
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,6 +13,7 @@
 #include "data/checkpoint.h"
 #include "data/dataset.h"
 #include "data/policy_snapshot.h"
+#include "data/state_archive.h"
 #include "env/env.h"
 
 namespace lfd {
@@ -52,33 +51,36 @@ class Learner {
   virtual bool trained() const = 0;
 
   virtual PolicySnapshot export_policy() const = 0;
-  virtual LearnerState save_state() const = 0;
-  virtual void load_state(const LearnerState& state) = 0;
+  // The whole state: the algorithm, the resolved config and what
+  // describe_state describes. The way back is restore_learner
+  // (learner_registry.h), which loads into a fresh learner.
+  LearnerState save_state() const;
 
   // Runs iterate() until `budget` more units are spent or finished().
   void train(uint64_t budget, lfd_progress_fn fn, void* user);
 
   const std::vector<Dataset>& demonstrations() const { return demos_; }
+  // The config as resolved at creation (every key with its value).
+  const Config& resolved_config() const { return resolved_; }
 
  protected:
+  // Names every piece of state in order, once for both directions
+  // (data/state_archive.h). Loading runs only on a fresh learner made from
+  // the checkpoint's config, which is discarded when anything fails.
+  virtual void describe_state(StateArchive& ar) = 0;
+  // For a learner that holds another (vins holds bc): `inner`'s state under
+  // `prefix` of ar.
+  static void describe_nested(Learner& inner, const std::string& prefix, StateArchive& ar) {
+    ar.nested(prefix, [&](StateArchive& sub) { inner.describe_state(sub); });
+  }
+
+  Config resolved_;
   std::vector<Dataset> demos_;
   Env* env_ = nullptr;
   bool started_ = false;
-};
 
-struct LearnerInfo {
-  std::string name;
-  std::string summary;
-  std::function<std::unique_ptr<Learner>(const Config&)> create;
+  friend std::unique_ptr<Learner> restore_learner(const LearnerState& state);
 };
-
-// All registered learners, in a fixed order.
-const std::vector<LearnerInfo>& learner_registry();
-// Creates by name (LFD_E_NOT_FOUND listing the names); the learner reads
-// and validates cfg (LFD_E_CONFIG).
-std::unique_ptr<Learner> make_learner(const std::string& name, const Config& cfg);
-// Rebuilds a learner from a checkpoint's state.
-std::unique_ptr<Learner> restore_learner(const LearnerState& state);
 
 }  // namespace lfd
 

@@ -162,47 +162,20 @@ void Collector::seed_obs_stats(const nn::Matrix& obs) {
   obs_stats_.update(obs.data(), static_cast<uint64_t>(obs.cols()));  // columns are its rows
 }
 
-void Collector::save(LearnerState* st, const std::string& p) const {
-  st->doubles[p + "obs_stats"] = obs_stats_.state();
-  st->doubles[p + "return_stats"] = ret_stats_.state();
-  st->doubles[p + "running_return"] = running_return_;
-  st->doubles[p + "episode_return"] = episode_return_;
-  st->doubles[p + "env_state"] = env_state_;
-  st->u64s[p + "episode_length"] = episode_length_;
-  st->u64s[p + "collector"] = {has_state_ ? 1u : 0u, num_envs_, state_dim_, obs_dim_};
-}
-
-void Collector::load(const LearnerState& st, const std::string& p) {
-  auto d = [&](const std::string& k, size_t n) -> const std::vector<double>& {
-    auto it = st.doubles.find(p + k);
-    if (it == st.doubles.end() || (n != SIZE_MAX && it->second.size() != n))
-      fail(LFD_E_FORMAT, "checkpoint lacks '%s%s' or it has the wrong size", p.c_str(), k.c_str());
-    return it->second;
-  };
-  auto it = st.u64s.find(p + "collector");
-  if (it == st.u64s.end() || it->second.size() != 4)
-    fail(LFD_E_FORMAT, "checkpoint lacks '%scollector'", p.c_str());
-  const auto& c = it->second;
-  if (c[1] != num_envs_ || c[2] != state_dim_ || c[3] != obs_dim_)
-    fail(LFD_E_FORMAT, "checkpoint collector is for %llu envs with state_dim %llu and obs_dim "
-         "%llu; this one has %u, %u, %u", static_cast<unsigned long long>(c[1]),
-         static_cast<unsigned long long>(c[2]), static_cast<unsigned long long>(c[3]), num_envs_,
-         state_dim_, obs_dim_);
-  RunningNormalizer os, rs;
-  os.set_state(d("obs_stats", SIZE_MAX));
-  rs.set_state(d("return_stats", SIZE_MAX));
-  if (os.dim() != obs_dim_ || rs.dim() != 1)
-    fail(LFD_E_FORMAT, "checkpoint normalizer sizes do not fit");
-  auto lit = st.u64s.find(p + "episode_length");
-  if (lit == st.u64s.end() || lit->second.size() != num_envs_)
-    fail(LFD_E_FORMAT, "checkpoint lacks '%sepisode_length'", p.c_str());
-  running_return_ = d("running_return", num_envs_);
-  episode_return_ = d("episode_return", num_envs_);
-  env_state_ = d("env_state", static_cast<size_t>(num_envs_) * state_dim_);
-  episode_length_ = lit->second;
-  obs_stats_ = os;
-  ret_stats_ = rs;
-  has_state_ = c[0] != 0;
+void Collector::describe(StateArchive& ar) {
+  uint64_t num_envs = num_envs_, state_dim = state_dim_, obs_dim = obs_dim_;
+  ar.pack("collector", has_state_, num_envs, state_dim, obs_dim);
+  if (ar.loading() && (num_envs != num_envs_ || state_dim != state_dim_ || obs_dim != obs_dim_))
+    ar.reject("the collector is for %llu envs with state_dim %llu and obs_dim %llu; this one has "
+              "%u, %u, %u", static_cast<unsigned long long>(num_envs),
+              static_cast<unsigned long long>(state_dim), static_cast<unsigned long long>(obs_dim),
+              num_envs_, state_dim_, obs_dim_);
+  ar.normalizer("obs_stats", obs_stats_, obs_dim_);
+  ar.normalizer("return_stats", ret_stats_, 1);
+  ar.item("running_return", running_return_, num_envs_);
+  ar.item("episode_return", episode_return_, num_envs_);
+  ar.item("env_state", env_state_, static_cast<size_t>(num_envs_) * state_dim_);
+  ar.item("episode_length", episode_length_, num_envs_);
 }
 
 }  // namespace lfd::rl

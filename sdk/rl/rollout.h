@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "core/rng.h"
-#include "data/checkpoint.h"
+#include "data/state_archive.h"
 #include "env/vec_env.h"
 #include "nn/tensor.h"
 #include "rl/actor_critic.h"
@@ -88,10 +88,10 @@ class Collector {
   const CollectorOptions& options() const { return opt_; }
   uint32_t num_envs() const { return num_envs_; }
 
-  // Into/from state.doubles / u64s under keys starting with `prefix`.
-  void save(LearnerState* state, const std::string& prefix) const;
-  // Throws LFD_E_FORMAT for missing or mis-sized entries.
-  void load(const LearnerState& state, const std::string& prefix);
+  // The statistics, running returns and continued episodes as state entries
+  // ("collector", "obs_stats", ...). Loading: into a collector made with the
+  // same options and sizes (LFD_E_FORMAT otherwise).
+  void describe(StateArchive& ar);
 
  private:
   CollectorOptions opt_;

@@ -9,6 +9,7 @@
 #include "nn/categorical.h"
 #include "nn/gaussian.h"
 #include "nn/losses.h"
+#include "learners/snapshot_metadata.h"
 
 namespace lfd {
 namespace {
@@ -354,128 +355,37 @@ PolicySnapshot BcLearner::export_policy() const {
       s.act_kind = LFD_ACT_ARGMAX;
       break;
   }
-  s.metadata["config"] = config_to_text(resolved_);
-  std::string digest;
-  for (const auto& d : demos_) digest += (digest.empty() ? "" : ",") + dataset_digest(d);
-  s.metadata["dataset_digest"] = digest;
-  s.metadata["sdk_version"] = strformat("%d.%d.%d", LFD_VERSION_MAJOR, LFD_VERSION_MINOR,
-                                        LFD_VERSION_PATCH);
+  set_common_metadata(resolved_, &s);
+  set_demos_metadata(demos_, &s);
   s.metadata["train_steps"] = std::to_string(steps_);
   if (!std::isnan(best_val_)) s.metadata["validation_loss"] = strformat("%.6g", best_val_);
   return s;
 }
 
-static uint64_t double_bits(double d) {
-  uint64_t u;
-  std::memcpy(&u, &d, sizeof u);
-  return u;
-}
-static double bits_double(uint64_t u) {
-  double d;
-  std::memcpy(&d, &u, sizeof d);
-  return d;
-}
-
-static std::vector<float> to_floats(const nn::Vector& v) {
-  return std::vector<float>(v.data(), v.data() + v.size());
-}
-static nn::Vector from_floats(const std::vector<float>& v) {
-  return Eigen::Map<const nn::Vector>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-
-LearnerState BcLearner::save_state() const {
-  LearnerState st;
-  st.algorithm = "bc";
-  st.config = resolved_;
-  st.datasets = demos_;
-  if (!prepared_) {
-    st.u64s["prepared"] = {0};
-    return st;
+void BcLearner::describe_state(StateArchive& ar) {
+  ar.datasets(demos_);
+  ar.item("prepared", prepared_);
+  if (!prepared_) return;
+  if (ar.loading()) {
+    prepared_ = false;
+    prepare();  // data, split, normalizer and the networks' shapes
+    started_ = true;
   }
-  st.u64s["prepared"] = {1};
-  st.networks.push_back(pi_.to_data("pi"));
-  st.floats["best_params"] = has_best_ ? to_floats(best_params_) : std::vector<float>{};
-  st.floats["adam_m"] = to_floats(adam_.m());
-  st.floats["adam_v"] = to_floats(adam_.v());
-  st.floats["log_std"] = to_floats(log_std_);
-  st.floats["best_log_std"] = to_floats(best_log_std_);
-  if (log_std_.size()) {
-    st.floats["adam_ls_m"] = to_floats(adam_log_std_.m());
-    st.floats["adam_ls_v"] = to_floats(adam_log_std_.v());
-  }
-  const auto rs = rng_.state();
-  st.u64s["rng"] = std::vector<uint64_t>(rs.begin(), rs.end());
-  st.u64s["counters"] = {steps_, iteration_, bad_epochs_, adam_.t(),
-                         log_std_.size() ? adam_log_std_.t() : 0, has_best_ ? 1u : 0u,
-                         epoch_batches_};
-  // Bit patterns, since these may be NaN (no validation yet).
-  st.u64s["scalars"] = {double_bits(best_val_), double_bits(last_train_loss_),
-                        double_bits(epoch_loss_sum_)};
-  st.u64s["epoch_order"] = std::vector<uint64_t>(sampler_.order().begin(), sampler_.order().end());
-  st.u64s["epoch_pos"] = {sampler_.position()};
-  return st;
-}
-
-void BcLearner::load_state(const LearnerState& st) {
-  demos_ = st.datasets;
-  auto get_u64 = [&](const char* k, size_t n) -> const std::vector<uint64_t>& {
-    auto it = st.u64s.find(k);
-    if (it == st.u64s.end() || it->second.size() < n)
-      fail(LFD_E_FORMAT, "bc checkpoint lacks '%s'", k);
-    return it->second;
-  };
-  auto get_f = [&](const char* k) -> const std::vector<float>& {
-    auto it = st.floats.find(k);
-    if (it == st.floats.end()) fail(LFD_E_FORMAT, "bc checkpoint lacks '%s'", k);
-    return it->second;
-  };
-  if (get_u64("prepared", 1)[0] == 0) return;
-  prepare();
-  started_ = true;
-  if (st.networks.size() != 1) fail(LFD_E_FORMAT, "bc checkpoint must hold one network");
-  nn::Mlp restored = nn::Mlp::from_data(st.networks[0]);
-  if (restored.num_params() != pi_.num_params())
-    fail(LFD_E_FORMAT, "bc checkpoint network has %zu parameters, config implies %zu",
-         restored.num_params(), pi_.num_params());
-  pi_.params() = restored.params();
-  const auto& c = get_u64("counters", 7);
-  steps_ = c[0];
-  iteration_ = c[1];
-  bad_epochs_ = c[2];
-  has_best_ = c[5] != 0;
-  epoch_batches_ = c[6];
-  const auto& m = get_f("adam_m");
-  const auto& v = get_f("adam_v");
-  if (m.size() != pi_.num_params() || v.size() != pi_.num_params())
-    fail(LFD_E_FORMAT, "bc checkpoint Adam state has the wrong size");
-  adam_.restore(from_floats(m), from_floats(v), c[3]);
-  if (has_best_) {
-    best_params_ = from_floats(get_f("best_params"));
-    if (static_cast<size_t>(best_params_.size()) != pi_.num_params())
-      fail(LFD_E_FORMAT, "bc checkpoint best parameters have the wrong size");
-  }
-  log_std_ = from_floats(get_f("log_std"));
-  best_log_std_ = from_floats(get_f("best_log_std"));
-  if (log_std_.size()) {
-    adam_log_std_.restore(from_floats(get_f("adam_ls_m")), from_floats(get_f("adam_ls_v")), c[4]);
-    log_std_grad_ = nn::Vector::Zero(log_std_.size());
-  }
-  const auto& r = get_u64("rng", 6);
-  std::array<uint64_t, 6> rs;
-  std::copy(r.begin(), r.begin() + 6, rs.begin());
-  rng_.set_state(rs);
-  const auto& sc = get_u64("scalars", 3);
-  best_val_ = bits_double(sc[0]);
-  last_train_loss_ = bits_double(sc[1]);
-  epoch_loss_sum_ = bits_double(sc[2]);
-  const auto& order = get_u64("epoch_order", 0);
-  std::vector<uint32_t> ord;
-  ord.reserve(order.size());
-  for (uint64_t x : order) {
-    if (x >= data_.size()) fail(LFD_E_FORMAT, "bc checkpoint sampler index out of range");
-    ord.push_back(static_cast<uint32_t>(x));
-  }
-  sampler_.restore(std::move(ord), get_u64("epoch_pos", 1)[0]);
+  // lfd 1.1's layout: counters and scalars packed.
+  uint64_t adam_t = adam_.t(), ls_t = log_std_.size() ? adam_log_std_.t() : 0;
+  ar.pack("counters", steps_, iteration_, bad_epochs_, adam_t, ls_t, has_best_, epoch_batches_);
+  ar.pack("scalars", best_val_, last_train_loss_, epoch_loss_sum_);
+  ar.network("pi", pi_);
+  nn::Vector best = has_best_ ? best_params_ : nn::Vector();
+  ar.item("best_params", best, has_best_ ? pi_.num_params() : 0);
+  ar.adam("adam", adam_, adam_t);
+  const size_t ls = static_cast<size_t>(log_std_.size());
+  ar.item("log_std", log_std_, ls);
+  ar.item("best_log_std", best_log_std_, has_best_ ? ls : 0);
+  if (ls) ar.adam("adam_ls", adam_log_std_, ls_t);
+  ar.rng("rng", rng_);
+  sampler_.describe(ar, "epoch_order", "epoch_pos");
+  if (ar.loading()) best_params_ = best;
 }
 
 }  // namespace lfd

@@ -29,13 +29,14 @@ class BcLearner : public Learner {
   uint64_t default_budget() const override { return max_steps_; }
   bool trained() const override { return steps_ > 0; }
   PolicySnapshot export_policy() const override;
-  LearnerState save_state() const override;
-  void load_state(const LearnerState& state) override;
 
   enum class Loss { kMse, kGaussianNll, kCrossEntropy };
   Loss loss_kind() const { return loss_; }
   // Validation loss of the best parameters so far (NaN before the first epoch).
   double best_validation_loss() const { return best_val_; }
+
+ protected:
+  void describe_state(StateArchive& ar) override;
 
  private:
   void prepare();  // builds data, split, normalizer, networks (once)
@@ -45,7 +46,6 @@ class BcLearner : public Learner {
   void end_epoch(TrainReport& report);
 
   // Config.
-  Config resolved_;
   Loss loss_ = Loss::kMse;
   std::string loss_name_;
   std::vector<uint32_t> hidden_;

@@ -15,13 +15,6 @@ const char* kOwner = "learner 'ppo'";
 const std::vector<std::string> kCurveColumns = {
     "policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction", "kl_ref", "lr"};
 
-std::vector<float> to_floats(const nn::Vector& v) {
-  return std::vector<float>(v.data(), v.data() + v.size());
-}
-nn::Vector from_floats(const std::vector<float>& v) {
-  return Eigen::Map<const nn::Vector>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-
 }  // namespace
 
 PpoLearner::PpoLearner(const Config& cfg) : ActorCriticLearner(kOwner) {
@@ -78,64 +71,14 @@ TrainReport PpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress
   row.values = {last_stats_.policy_loss, last_stats_.value_loss, last_stats_.entropy,
                 last_stats_.approx_kl,   last_stats_.clip_fraction, last_stats_.kl_ref, lr};
   const double loss = last_stats_.policy_loss + ppo_.vf_coef * last_stats_.value_loss;
-  return finish_iteration(curve_, *env_, row, [this] { return export_policy(); }, iteration_,
-                          loss, last_return_, finished(), progress);
+  return end_iteration(row, loss, progress);
 }
 
-LearnerState PpoLearner::save_state() const {
-  LearnerState st;
-  st.algorithm = "ppo";
-  st.config = resolved_;
-  st.u64s["prepared"] = {prepared_ ? 1u : 0u};
-  save_bc_init(&st);
-  if (!prepared_) return st;
-  save_model(ac_, shape_, &st);
-  st.floats["adam_m"] = to_floats(updater_.adam().m());
-  st.floats["adam_v"] = to_floats(updater_.adam().v());
-  st.u64s["counters"] = {steps_, iteration_, updater_.adam().t()};
-  save_rng(rng_, "rng", &st);
-  save_double(last_return_, "last_return", &st);
-  collector_.save(&st, "collector.");
-  // Only with a curve: its wall time would make otherwise equal checkpoints differ.
-  if (curve_.enabled()) curve_.save(&st, "curve.");
-  return st;
-}
+uint64_t PpoLearner::optimizer_steps() const { return updater_.adam().t(); }
 
-void PpoLearner::load_state(const LearnerState& st) {
-  if (state_u64s(st, "prepared", 1, "ppo")[0] == 0) {
-    load_bc_init(st, "ppo");  // demonstrations still to be cloned
-    return;
-  }
-  EnvShape shape;
-  rl::ActorCritic ac = load_model(st, set_.net, "ppo", &shape);
-  rl::PpoUpdater upd(ppo_, ac.num_params());
-  const auto& c = state_u64s(st, "counters", 3, "ppo");
-  const auto& m = state_floats(st, "adam_m", "ppo");
-  const auto& v = state_floats(st, "adam_v", "ppo");
-  if (m.size() != ac.num_params() || v.size() != ac.num_params())
-    fail(LFD_E_FORMAT, "ppo checkpoint Adam state has the wrong size");
-  upd.adam().restore(from_floats(m), from_floats(v), c[2]);
-  rl::Collector col(set_.collector, shape.obs_dim, set_.num_envs, shape.state_dim);
-  col.load(st, "collector.");
-  const std::array<uint64_t, 6> rs = load_rng(st, "rng", "ppo");
-  const double last_return = load_double(st, "last_return", "ppo");
-  CurveRecorder curve = new_curve();
-  if (curve.enabled()) curve.load(st, "curve.");
-  load_bc_init(st, "ppo");
-
-  // Everything checked: commit.
-  shape_ = shape;
-  ac_ = std::move(ac);
-  updater_ = std::move(upd);
-  collector_ = std::move(col);
-  rng_.set_state(rs);
-  steps_ = c[0];
-  iteration_ = c[1];
-  last_return_ = last_return;
-  curve_ = std::move(curve);
-  prepared_ = true;
-  started_ = iteration_ > 0;
-  envs_.drop();
+void PpoLearner::describe_optimizer(StateArchive& ar, uint64_t t) {
+  if (ar.loading()) updater_ = rl::PpoUpdater(ppo_, ac_.num_params());
+  ar.adam("adam", updater_.adam(), t);
 }
 
 }  // namespace lfd

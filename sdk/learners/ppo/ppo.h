@@ -14,7 +14,7 @@
 #include "env/vec_env.h"
 #include "learners/curve.h"
 #include "learners/learner.h"
-#include "learners/online.h"
+#include "learners/actor_critic_learner.h"
 #include "rl/actor_critic.h"
 #include "rl/env_view.h"
 #include "rl/ppo.h"
@@ -28,13 +28,13 @@ class PpoLearner : public ActorCriticLearner {
 
   std::string algorithm() const override { return "ppo"; }
   TrainReport iterate(uint64_t budget_left, ProgressReporter& progress) override;
-  LearnerState save_state() const override;
-  void load_state(const LearnerState& state) override;
 
   const rl::PpoStats& last_stats() const { return last_stats_; }
 
  private:
   void prepare() override;  // the model and collector, then the optimizer (once)
+  void describe_optimizer(StateArchive& ar, uint64_t t) override;
+  uint64_t optimizer_steps() const override;
 
   rl::PpoOptions ppo_;
   float lr_ = 3e-4f;

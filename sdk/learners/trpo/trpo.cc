@@ -13,13 +13,6 @@ namespace {
 
 const char* kOwner = "learner 'trpo'";
 
-std::vector<float> to_floats(const nn::Vector& v) {
-  return std::vector<float>(v.data(), v.data() + v.size());
-}
-nn::Vector from_floats(const std::vector<float>& v) {
-  return Eigen::Map<const nn::Vector>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-
 // The curve's learner columns, in this order (docs/learners/trpo.md).
 const std::vector<std::string> kCurveColumns = {"surrogate", "expected_improvement", "kl",
                                                 "step_fraction", "value_loss", "entropy"};
@@ -130,72 +123,21 @@ TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progres
   summarize_episodes(eps, &last_return_, &row);
   row.values = {stats.step.improvement, stats.step.expected_improvement, stats.step.kl,
                 stats.step.step_fraction, stats.critic.mse_after, stats.entropy};
-  return finish_iteration(curve_, *env_, row, [this] { return export_policy(); }, iteration_,
-                          stats.critic.mse_after, last_return_, finished(), progress);
+  return end_iteration(row, stats.critic.mse_after, progress);
 }
 
-LearnerState TrpoLearner::save_state() const {
-  LearnerState st;
-  st.algorithm = "trpo";
-  st.config = resolved_;
-  st.u64s["prepared"] = {prepared_ ? 1u : 0u};
-  save_bc_init(&st);
-  if (!prepared_) return st;
-  save_model(ac_, shape_, &st);
-  const bool adam = critic_.method == rl::CriticMethod::kAdam;
-  if (adam) {
-    st.floats["critic_adam_m"] = to_floats(critic_adam_.m());
-    st.floats["critic_adam_v"] = to_floats(critic_adam_.v());
-  }
-  st.u64s["counters"] = {steps_, iteration_, adam ? critic_adam_.t() : 0u};
-  save_rng(rng_, "rng", &st);
-  save_double(last_return_, "last_return", &st);
-  collector_.save(&st, "collector.");
-  // Only with a curve: its wall time would make otherwise equal checkpoints differ.
-  if (curve_.enabled()) curve_.save(&st, "curve.");
-  return st;
+uint64_t TrpoLearner::optimizer_steps() const {
+  return critic_.method == rl::CriticMethod::kAdam ? critic_adam_.t() : 0;
 }
 
-void TrpoLearner::load_state(const LearnerState& st) {
-  if (state_u64s(st, "prepared", 1, "trpo")[0] == 0) {
-    load_bc_init(st, "trpo");  // demonstrations still to be cloned
-    return;
-  }
-  EnvShape shape;
-  rl::ActorCritic ac = load_model(st, set_.net, "trpo", &shape);
-  const auto& c = state_u64s(st, "counters", 3, "trpo");
-  nn::Adam adam;
-  if (critic_.method == rl::CriticMethod::kAdam) {
+void TrpoLearner::describe_optimizer(StateArchive& ar, uint64_t t) {
+  if (critic_.method != rl::CriticMethod::kAdam) return;
+  if (ar.loading()) {
     nn::Adam::Options ao;
     ao.lr = critic_.lr;
-    adam = nn::Adam(ac.vf().num_params(), ao);
-    const auto& m = state_floats(st, "critic_adam_m", "trpo");
-    const auto& v = state_floats(st, "critic_adam_v", "trpo");
-    if (m.size() != ac.vf().num_params() || v.size() != ac.vf().num_params())
-      fail(LFD_E_FORMAT, "trpo checkpoint critic Adam state has the wrong size");
-    adam.restore(from_floats(m), from_floats(v), c[2]);
+    critic_adam_ = nn::Adam(ac_.vf().num_params(), ao);
   }
-  rl::Collector col(set_.collector, shape.obs_dim, set_.num_envs, shape.state_dim);
-  col.load(st, "collector.");
-  CurveRecorder curve = new_curve();
-  if (curve.enabled()) curve.load(st, "curve.");
-  const std::array<uint64_t, 6> rs = load_rng(st, "rng", "trpo");
-  const double last_return = load_double(st, "last_return", "trpo");
-  load_bc_init(st, "trpo");
-
-  // Everything checked: commit.
-  shape_ = shape;
-  ac_ = std::move(ac);
-  critic_adam_ = std::move(adam);
-  collector_ = std::move(col);
-  curve_ = std::move(curve);
-  rng_.set_state(rs);
-  steps_ = c[0];
-  iteration_ = c[1];
-  last_return_ = last_return;
-  prepared_ = true;
-  started_ = iteration_ > 0;
-  envs_.drop();
+  ar.adam("critic_adam", critic_adam_, t);
 }
 
 }  // namespace lfd

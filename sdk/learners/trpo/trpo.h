@@ -17,7 +17,7 @@
 #include "env/vec_env.h"
 #include "learners/curve.h"
 #include "learners/learner.h"
-#include "learners/online.h"
+#include "learners/actor_critic_learner.h"
 #include "nn/adam.h"
 #include "rl/actor_critic.h"
 #include "rl/critic_fit.h"
@@ -40,14 +40,14 @@ class TrpoLearner : public ActorCriticLearner {
 
   std::string algorithm() const override { return "trpo"; }
   TrainReport iterate(uint64_t budget_left, ProgressReporter& progress) override;
-  LearnerState save_state() const override;
-  void load_state(const LearnerState& state) override;
 
   const TrpoIterationStats& last_stats() const { return last_stats_; }
   const rl::TrpoStepOptions& step_options() const { return step_; }
 
  private:
   void prepare() override;  // the model and collector, then the critic optimizer (once)
+  void describe_optimizer(StateArchive& ar, uint64_t t) override;
+  uint64_t optimizer_steps() const override;
   rl::PolicyRef policy_ref();
 
   rl::TrpoStepOptions step_;

@@ -5,7 +5,6 @@
 #include <set>
 
 #include "core/error.h"
-#include "learners/online.h"
 #include "nn/affine_fold.h"
 #include "nn/losses.h"
 
@@ -57,27 +56,6 @@ std::vector<uint32_t> to_u32(const std::vector<int64_t>& v) {
   std::vector<uint32_t> out;
   for (int64_t x : v) out.push_back(static_cast<uint32_t>(x));
   return out;
-}
-
-std::vector<float> to_floats(const nn::Vector& v) {
-  return std::vector<float>(v.data(), v.data() + v.size());
-}
-
-void restore_params(const NetworkData& d, nn::Mlp* net, const char* what) {
-  nn::Mlp r = nn::Mlp::from_data(d);
-  if (r.num_params() != net->num_params())
-    fail(LFD_E_FORMAT, "vins checkpoint network '%s' has %zu parameters, config implies %zu", what,
-         r.num_params(), net->num_params());
-  net->params() = r.params();
-}
-
-void restore_adam(const LearnerState& st, const std::string& key, uint64_t t, nn::Adam* adam) {
-  const auto& m = state_floats(st, key + "_m", kAlgo);
-  const auto& v = state_floats(st, key + "_v", kAlgo);
-  if (m.size() != adam->size() || v.size() != adam->size())
-    fail(LFD_E_FORMAT, "vins checkpoint '%s' Adam state has the wrong size", key.c_str());
-  adam->restore(Eigen::Map<const nn::Vector>(m.data(), static_cast<Eigen::Index>(m.size())),
-                Eigen::Map<const nn::Vector>(v.data(), static_cast<Eigen::Index>(v.size())), t);
 }
 
 }  // namespace
@@ -464,68 +442,39 @@ PolicySnapshot VinsLearner::export_policy() const {
   return s;
 }
 
-LearnerState VinsLearner::save_state() const {
-  LearnerState st;
-  st.algorithm = kAlgo;
-  st.config = resolved_;
-  st.datasets = demos_;
-  // The internal BC learner's state, its entries prefixed "bc.".
-  nest_state(bc_->save_state(), "bc.", &st);
-  st.u64s["prepared"] = {prepared_ ? 1u : 0u};
-  if (!prepared_) return st;
-  st.networks.push_back(v_.to_data("value"));
-  st.networks.push_back(v_bar_.to_data("value_target"));
-  st.networks.push_back(m_.to_data("model"));
-  st.floats["adam_value_m"] = to_floats(adam_v_.m());
-  st.floats["adam_value_v"] = to_floats(adam_v_.v());
-  st.floats["adam_model_m"] = to_floats(adam_m_.m());
-  st.floats["adam_model_v"] = to_floats(adam_m_.v());
-  st.u64s["counters"] = {steps_, iteration_, adam_v_.t(), adam_m_.t()};
-  save_rng(rng_, "rng", &st);
-  save_double(td_loss_, "td_loss", &st);
-  save_double(ns_loss_, "ns_loss", &st);
-  save_double(model_loss_, "model_loss", &st);
-  return st;
-}
-
-void VinsLearner::load_state(const LearnerState& st) {
-  const LearnerState b = unnest_state(st, "bc.", "bc", bc_cfg_, st.datasets);
-  const NetworkData *value = nullptr, *target = nullptr, *model = nullptr;
-  for (const auto& nd : st.networks) {
-    if (nd.name == "value") {
-      value = &nd;
-    } else if (nd.name == "value_target") {
-      target = &nd;
-    } else if (nd.name == "model") {
-      model = &nd;
+void VinsLearner::describe_state(StateArchive& ar) {
+  ar.datasets(demos_);
+  describe_nested(*bc_, "bc.", ar);  // its entries prefixed "bc."
+  ar.item("prepared", prepared_);
+  if (ar.loading()) {
+    started_ = bc_->steps_done() > 0;
+    if (demos_.empty()) {
+      if (prepared_) ar.reject("is prepared but holds no demonstrations");
+      return;
     }
+    resolve_fields();
   }
-  bc_ = std::make_unique<BcLearner>(bc_cfg_);
-  bc_->load_state(b);
-  demos_ = st.datasets;
-  prepared_ = false;
-  started_ = bc_->steps_done() > 0;
-  if (demos_.empty()) return;
-  resolve_fields();
-  if (state_u64s(st, "prepared", 1, kAlgo)[0] == 0) return;
-  started_ = true;
-  ensure_prepared();
-  if (!value || !target || !model)
-    fail(LFD_E_FORMAT, "vins checkpoint lacks the networks value, value_target and model");
-  restore_params(*value, &v_, "value");
-  restore_params(*target, &v_bar_, "value_target");
-  restore_params(*model, &m_, "model");
-  const auto& c = state_u64s(st, "counters", 4, kAlgo);
-  steps_ = c[0];
-  iteration_ = c[1];
-  restore_adam(st, "adam_value", c[2], &adam_v_);
-  restore_adam(st, "adam_model", c[3], &adam_m_);
-  rng_.set_state(load_rng(st, "rng", kAlgo));
-  td_loss_ = load_double(st, "td_loss", kAlgo);
-  ns_loss_ = load_double(st, "ns_loss", kAlgo);
-  model_loss_ = load_double(st, "model_loss", kAlgo);
-  acting_at_ = UINT64_MAX;
-  bc_policy_.reset();
+  if (!prepared_) return;
+  if (ar.loading()) {
+    started_ = true;
+    prepared_ = false;
+    ensure_prepared();  // data, statistics and the networks' shapes
+  }
+  ar.network("value", v_);
+  ar.network("value_target", v_bar_);
+  ar.network("model", m_);
+  uint64_t tv = adam_v_.t(), tm = adam_m_.t();
+  ar.pack("counters", steps_, iteration_, tv, tm);
+  ar.adam("adam_value", adam_v_, tv);
+  ar.adam("adam_model", adam_m_, tm);
+  ar.rng("rng", rng_);
+  ar.item("td_loss", td_loss_);
+  ar.item("ns_loss", ns_loss_);
+  ar.item("model_loss", model_loss_);
+  if (ar.loading()) {
+    acting_at_ = UINT64_MAX;
+    bc_policy_.reset();
+  }
 }
 
 }  // namespace lfd

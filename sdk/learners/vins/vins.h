@@ -44,8 +44,6 @@ class VinsLearner : public Learner {
   uint64_t default_budget() const override { return bc_->default_budget() + max_steps_; }
   bool trained() const override { return steps_ > 0; }
   PolicySnapshot export_policy() const override;
-  LearnerState save_state() const override;
-  void load_state(const LearnerState& state) override;
 
   // The networks as trained (normalized inputs and model targets when
   // `normalize` is on; acting_value/acting_model are the raw-unit copies).
@@ -82,13 +80,16 @@ class VinsLearner : public Learner {
   double last_ns_loss() const { return ns_loss_; }
   double last_model_loss() const { return model_loss_; }
 
+ protected:
+  void describe_state(StateArchive& ar) override;
+
  private:
   void resolve_fields();  // LFD_E_CONFIG for unknown or inconsistent fields
   void step(float mu);    // one value, model and target update
   void refresh_acting() const;
 
   // Config.
-  Config resolved_, bc_cfg_;
+  Config bc_cfg_;
   double mu_ = 1.0, lambda_ = 10.0, rho_ = 0.1, tau_ = 0.005;
   uint32_t batch_size_ = 256;
   uint64_t max_steps_ = 2500;

@@ -6,7 +6,6 @@
 
 #include "core/error.h"
 #include "env/vec_env.h"
-#include "learners/online.h"
 
 namespace lfd {
 namespace {
@@ -48,13 +47,6 @@ void keep_first(size_t n, Transitions* t) {
   t->level.resize(n);
   t->episode.resize(n);
   t->step.resize(n);
-}
-
-std::vector<float> floats_of(const float* p, size_t n) { return std::vector<float>(p, p + n); }
-
-template <typename T>
-std::vector<uint64_t> u64s_of(const std::vector<T>& v) {
-  return std::vector<uint64_t>(v.begin(), v.end());
 }
 
 }  // namespace
@@ -296,91 +288,43 @@ PolicySnapshot VinsRlLearner::export_policy() const {
   return s;
 }
 
-LearnerState VinsRlLearner::save_state() const {
-  LearnerState st;
-  st.algorithm = kAlgo;
-  st.config = resolved_;
-  st.datasets = demos_;
-  // The inner VINS's state, its entries prefixed "vins." (its datasets are ours).
-  nest_state(vins_->save_state(), kPrefix, &st);
-  st.u64s["counters"] = {offline_done_ ? 1u : 0u, offline_steps_, env_steps_, stages_, episodes_,
-                         iteration_};
-  save_rng(rng_, "rng", &st);
-  save_double(last_return_, "last_return", &st);
-  save_double(last_success_, "last_success", &st);
-  save_double(td_loss_, "td_loss", &st);
-  save_double(model_loss_, "model_loss", &st);
-  const Transitions& c = collected_;
-  st.u64s["collected_dims"] = {c.obs_dim, c.act_dim, c.size()};
-  st.floats["collected_obs"] = floats_of(c.obs.data(), static_cast<size_t>(c.obs.size()));
-  st.floats["collected_act"] = floats_of(c.act.data(), static_cast<size_t>(c.act.size()));
-  st.floats["collected_next_obs"] =
-      floats_of(c.next_obs.data(), static_cast<size_t>(c.next_obs.size()));
-  st.floats["collected_rew"] = floats_of(c.rew.data(), c.size());
-  st.u64s["collected_terminal"] = u64s_of(c.terminal);
-  st.u64s["collected_episode"] = u64s_of(c.episode);
-  st.u64s["collected_step"] = u64s_of(c.step);
-  // Only with a curve: its wall time would make otherwise equal checkpoints differ.
-  if (curve_.enabled()) curve_.save(&st, "curve.");
-  return st;
-}
-
-void VinsRlLearner::load_state(const LearnerState& st) {
-  const LearnerState v = unnest_state(st, kPrefix, "vins", vins_cfg_, st.datasets);
-  const auto& cnt = state_u64s(st, "counters", 6, kAlgo);
-  const auto& dims = state_u64s(st, "collected_dims", 3, kAlgo);
-  const size_t n = static_cast<size_t>(dims[2]);
-  const uint32_t od = static_cast<uint32_t>(dims[0]), ad = static_cast<uint32_t>(dims[1]);
-  Transitions c;
-  if (n > 0) {
-    c = empty_transitions(od, ad, n);
-    auto floats = [&](const std::string& key, size_t size, float* out) {
-      const auto& f = state_floats(st, key, kAlgo);
-      if (f.size() != size)
-        fail(LFD_E_FORMAT, "vins_rl checkpoint '%s' has %zu values, expected %zu", key.c_str(),
-             f.size(), size);
-      std::copy(f.begin(), f.end(), out);
-    };
-    floats("collected_obs", n * od, c.obs.data());
-    floats("collected_act", n * ad, c.act.data());
-    floats("collected_next_obs", n * od, c.next_obs.data());
-    floats("collected_rew", n, c.rew.data());
-    const auto& term = state_u64s(st, "collected_terminal", n, kAlgo);
-    const auto& ep = state_u64s(st, "collected_episode", n, kAlgo);
-    const auto& stp = state_u64s(st, "collected_step", n, kAlgo);
-    for (size_t i = 0; i < n; ++i) {
-      c.terminal[i] = term[i] ? 1 : 0;
-      c.episode[i] = static_cast<uint32_t>(ep[i]);
-      c.step[i] = static_cast<uint32_t>(stp[i]);
-    }
+void VinsRlLearner::describe_state(StateArchive& ar) {
+  ar.datasets(demos_);
+  describe_nested(*vins_, kPrefix, ar);  // its entries prefixed "vins." (datasets shared)
+  ar.pack("counters", offline_done_, offline_steps_, env_steps_, stages_, episodes_, iteration_);
+  ar.rng("rng", rng_);
+  ar.item("last_return", last_return_);
+  ar.item("last_success", last_success_);
+  ar.item("td_loss", td_loss_);
+  ar.item("model_loss", model_loss_);
+  // The transitions collected online (the inner VINS's buffer holds them after the demos').
+  Transitions& c = collected_;
+  uint64_t od = c.obs_dim, ad = c.act_dim, n = c.size();
+  ar.pack("collected_dims", od, ad, n);
+  if (ar.loading() && n > 0) {
+    if (od != demos_.front().obs_dim() || ad != demos_.front().act_dim())
+      ar.reject("collected transitions of %llu x %llu do not fit the demonstrations",
+                static_cast<unsigned long long>(od), static_cast<unsigned long long>(ad));
+    c = empty_transitions(static_cast<uint32_t>(od), static_cast<uint32_t>(ad),
+                          static_cast<size_t>(n));
   }
-  const std::array<uint64_t, 6> rs = load_rng(st, "rng", kAlgo);
-  const double last_return = load_double(st, "last_return", kAlgo);
-  const double last_success = load_double(st, "last_success", kAlgo);
-  const double td_loss = load_double(st, "td_loss", kAlgo);
-  const double model_loss = load_double(st, "model_loss", kAlgo);
-  CurveRecorder curve(curve_opt_, kCurveColumns);
-  if (curve.enabled()) curve.load(st, "curve.");
-  auto vins = std::make_unique<VinsLearner>(vins_cfg_);
-  vins->load_state(v);
-  if (n > 0) vins->append_transitions(c);
-
-  // Everything checked: commit.
-  vins_ = std::move(vins);
-  demos_ = st.datasets;
-  collected_ = std::move(c);
-  rng_.set_state(rs);
-  offline_done_ = cnt[0] != 0;
-  offline_steps_ = cnt[1];
-  env_steps_ = cnt[2];
-  stages_ = cnt[3];
-  episodes_ = cnt[4];
-  iteration_ = cnt[5];
-  last_return_ = last_return;
-  last_success_ = last_success;
-  td_loss_ = td_loss;
-  model_loss_ = model_loss;
-  curve_ = std::move(curve);
+  const Eigen::Index cols = static_cast<Eigen::Index>(n);
+  ar.item("collected_obs", c.obs, static_cast<Eigen::Index>(od), cols);
+  ar.item("collected_act", c.act, static_cast<Eigen::Index>(ad), cols);
+  ar.item("collected_next_obs", c.next_obs, static_cast<Eigen::Index>(od), cols);
+  ar.item("collected_rew", c.rew, static_cast<size_t>(n));
+  std::vector<uint64_t> terminal(c.terminal.begin(), c.terminal.end());
+  ar.item("collected_terminal", terminal, static_cast<size_t>(n));
+  ar.item("collected_episode", c.episode, static_cast<size_t>(n));
+  ar.item("collected_step", c.step, static_cast<size_t>(n));
+  // Only with a curve: its wall time would make otherwise equal checkpoints differ.
+  if (curve_.enabled()) ar.nested("curve.", [&](StateArchive& a) { curve_.describe(a); });
+  if (ar.saving()) return;
+  for (size_t i = 0; i < terminal.size(); ++i) {
+    if (terminal[i] > 1) ar.reject("'collected_terminal' holds a value other than 0 or 1");
+    c.terminal[i] = static_cast<uint8_t>(terminal[i]);
+  }
+  if (n > 0) vins_->append_transitions(c);
   started_ = iteration_ > 0 || vins_->steps_done() > 0;
 }
 

@@ -43,8 +43,6 @@ class VinsRlLearner : public Learner {
   // The inner VINS's snapshot (value and model as after the last stage),
   // algorithm "vins_rl", acting with `option`.
   PolicySnapshot export_policy() const override;
-  LearnerState save_state() const override;
-  void load_state(const LearnerState& state) override;
 
   const VinsLearner& vins() const { return *vins_; }
   uint64_t env_steps() const { return env_steps_; }
@@ -60,12 +58,15 @@ class VinsRlLearner : public Learner {
   double last_td_loss() const { return td_loss_; }
   double last_model_loss() const { return model_loss_; }
 
+ protected:
+  void describe_state(StateArchive& ar) override;
+
  private:
   void check_env(const Env& env) const;
   TrainReport stage(ProgressReporter& progress);
 
   // Config.
-  Config resolved_, vins_cfg_;
+  Config vins_cfg_;
   uint64_t total_steps_ = 100000, seed_ = 0;
   uint32_t stage_steps_ = 2000, inner_updates_ = 1000;
   bool zero_base_ = true;

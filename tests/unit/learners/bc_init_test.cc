@@ -1,5 +1,6 @@
 // Tests of the initialization of online learners by behavior cloning
 // (sdk/learners/bc_init.h, the bc_init_* keys of ppo and trpo).
+#include "learners/learner_registry.h"
 #include "learners/bc_init.h"
 
 #include <gtest/gtest.h>

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "unit/archive_util.h"
 #include "unit/status_of.h"
 
 #include <sys/stat.h>
@@ -111,6 +112,8 @@ std::string without_wall(const std::string& path) {
 }
 
 using lfd::testing::code_of;
+using lfd::testing::load_described;
+using lfd::testing::save_described;
 
 CurveRow make_row(uint64_t steps, double a, double b) {
   CurveRow r;
@@ -309,13 +312,13 @@ TEST(CurveTest, ResumeRewritesTheFileKeepingRowsUpToTheLoadedStep) {
     CurveRecorder rec(o, cols);
     for (uint64_t s = 10; s <= 50; s += 10) {
       rec.record(*env, make_row(s, s * 0.5, 1), zero_snapshot);
-      if (s == 30) rec.save(&state, "curve.");
+      if (s == 30) save_described(rec, &state, "curve.");
     }
   }
   ASSERT_EQ(table(o.file).size(), 6u);
   {
     CurveRecorder rec(o, cols);
-    rec.load(state, "curve.");
+    load_described(rec, state, "curve.");
     for (uint64_t s = 40; s <= 80; s += 10) {
       rec.record(*env, make_row(s, s * 0.5, 1), zero_snapshot);
     }
@@ -336,21 +339,21 @@ TEST(CurveTest, LoadRefusesMissingOrMisSizedEntries) {
   o.file = temp_path("load.csv");
   CurveRecorder rec(o, {});
   LearnerState good;
-  rec.save(&good, "c.");
-  EXPECT_NO_THROW(rec.load(good, "c."));
+  save_described(rec, &good, "c.");
+  EXPECT_NO_THROW(load_described(rec, good, "c."));
 
   std::string msg;
-  EXPECT_EQ(code_of([&] { rec.load(good, "other."); }, &msg), LFD_E_FORMAT);
+  EXPECT_EQ(code_of([&] { load_described(rec, good, "other."); }, &msg), LFD_E_FORMAT);
   EXPECT_NE(msg.find("other."), std::string::npos) << msg;
   for (auto& kv : good.u64s) {
     LearnerState bad = good;
     bad.u64s[kv.first].push_back(1);
-    EXPECT_EQ(code_of([&] { rec.load(bad, "c."); }), LFD_E_FORMAT);
+    EXPECT_EQ(code_of([&] { load_described(rec, bad, "c."); }), LFD_E_FORMAT);
   }
   for (auto& kv : good.doubles) {
     LearnerState bad = good;
     bad.doubles[kv.first].clear();
-    EXPECT_EQ(code_of([&] { rec.load(bad, "c."); }), LFD_E_FORMAT);
+    EXPECT_EQ(code_of([&] { load_described(rec, bad, "c."); }), LFD_E_FORMAT);
   }
 }
 
@@ -365,13 +368,13 @@ TEST(CurveTest, WallTimeIsKeptAcrossSaveAndLoad) {
   first.steps = 1;
   rec.record(*env, first, zero_snapshot);
   LearnerState st;
-  rec.save(&st, "");
+  save_described(rec, &st, "");
   ASSERT_EQ(st.doubles.size(), 1u);
   EXPECT_EQ(st.doubles.begin()->second.at(0), 0.0);
   // A loaded wall time continues.
   st.doubles.begin()->second[0] = 12.5;
   CurveRecorder other(o, {});
-  other.load(st, "");
+  load_described(other, st, "");
   CurveRow r;
   r.steps = 2;
   other.record(*env, r, zero_snapshot);
@@ -382,7 +385,7 @@ TEST(CurveTest, WallTimeIsKeptAcrossSaveAndLoad) {
   other.resume_clock();
   other.pause_clock();
   LearnerState st2;
-  other.save(&st2, "");
+  save_described(other, &st2, "");
   EXPECT_GE(st2.doubles.begin()->second.at(0), 12.5);
 }
 

@@ -9,10 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "core/progress.h"
 #include "data/checkpoint_io.h"
 #include "data/policy_io.h"
 #include "env/env.h"
+#include "learners/learner_registry.h"
 #include "learners/learner.h"
 #include "unit/learners/corridor_demos.h"
 
@@ -154,6 +156,62 @@ TEST(GoldenCheckpoint, EveryFileResumesAsItsReloadDoes) {
     train(*b, c, env2.get(), c.train_after);
     EXPECT_EQ(bytes_of(*a), bytes_of(*b));
     EXPECT_EQ(serialize_policy(a->export_policy()), serialize_policy(b->export_policy()));
+  }
+}
+
+// Restoring `st`: the status (LFD_OK when it restores).
+lfd_status restore_status(const LearnerState& st, std::string* msg) {
+  try {
+    restore_learner(st);
+    return LFD_OK;
+  } catch (const Error& e) {
+    *msg = e.what();
+    return e.code();
+  }
+}
+
+TEST(GoldenCheckpoint, EveryMissingOrStrayEntryIsAFormatError) {
+  for (const GoldenCase& c : cases()) {
+    SCOPED_TRACE(c.file);
+    const LearnerState st = load_checkpoint(golden_path(c.file));
+    std::string msg;
+    size_t tried = 0;
+    auto expect_refused = [&](const LearnerState& bad, const std::string& what) {
+      ++tried;
+      EXPECT_EQ(restore_status(bad, &msg), LFD_E_FORMAT) << what << ": " << msg;
+    };
+    for (const auto& kv : st.u64s) {
+      LearnerState bad = st;
+      bad.u64s.erase(kv.first);
+      expect_refused(bad, "without " + kv.first);
+    }
+    for (const auto& kv : st.floats) {
+      LearnerState bad = st;
+      bad.floats.erase(kv.first);
+      expect_refused(bad, "without " + kv.first);
+    }
+    for (const auto& kv : st.doubles) {
+      LearnerState bad = st;
+      bad.doubles.erase(kv.first);
+      expect_refused(bad, "without " + kv.first);
+    }
+    for (const auto& kv : st.strings) {
+      LearnerState bad = st;
+      bad.strings.erase(kv.first);
+      expect_refused(bad, "without " + kv.first);
+    }
+    for (size_t i = 0; i < st.networks.size(); ++i) {
+      LearnerState bad = st;
+      bad.networks.erase(bad.networks.begin() + static_cast<long>(i));
+      expect_refused(bad, "without network " + st.networks[i].name);
+    }
+    LearnerState stray = st;
+    stray.u64s["stray"] = {1};
+    expect_refused(stray, "with a stray entry");
+    LearnerState bad_config = st;
+    bad_config.config["bogus_key"] = "1";
+    expect_refused(bad_config, "with an unknown config key");
+    EXPECT_GE(tried, 3u);
   }
 }
 

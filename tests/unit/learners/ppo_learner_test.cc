@@ -1,4 +1,5 @@
 // Tests of the "ppo" learner (sdk/learners/ppo/).
+#include "learners/learner_registry.h"
 #include "learners/ppo/ppo.h"
 
 #include <gtest/gtest.h>

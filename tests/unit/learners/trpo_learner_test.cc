@@ -1,4 +1,5 @@
 // Tests of the "trpo" learner (sdk/learners/trpo/).
+#include "learners/learner_registry.h"
 #include "learners/trpo/trpo.h"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+#include "learners/learner_registry.h"
 #include "learners/vins_rl/vins_rl.h"
 
 #include <gtest/gtest.h>
@@ -157,8 +158,8 @@ TEST(VinsRlTest, ResumeAtAStageBoundaryIsBitExact) {
   ASSERT_EQ(b.stages(), 1u);
   const std::vector<uint8_t> bytes = serialize_checkpoint(b.save_state());
   const LearnerState st = parse_checkpoint(bytes.data(), bytes.size());
-  VinsRlLearner c(st.config);
-  c.load_state(st);
+  std::unique_ptr<Learner> restored = restore_learner(st);
+  VinsRlLearner& c = dynamic_cast<VinsRlLearner&>(*restored);
   FixedGoalReach env2("builtin:point_reach");
   c.set_env(&env2);
   EXPECT_EQ(c.stages(), 1u);

@@ -1,3 +1,4 @@
+#include "learners/learner_registry.h"
 #include "learners/vins/vins.h"
 
 #include <gtest/gtest.h>

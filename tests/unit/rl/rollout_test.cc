@@ -259,14 +259,19 @@ TEST(RolloutTest, SavedCollectorResumesBitForBit) {
   RolloutEpisodes ea, eb;
   a.collect(*va, ac, 0, ra, &ba, &ea);
   LearnerState st;
-  a.save(&st, "c.");
+  {
+    StateArchive ar = StateArchive::saving(&st);
+    a.describe(ar);
+  }
   const Rng rb_start = ra;
   a.collect(*va, ac, 1, ra, &ba, &ea);
   a.collect(*va, ac, 2, ra, &ba, &ea);
 
   auto vb = make_vec("builtin:pendulum", 2, 2);  // fresh envs, other thread count
   Collector b(opts(120), 3, 2, 4);
-  b.load(st, "c.");
+  StateArchive in = StateArchive::loading(st, "test");
+  b.describe(in);
+  in.finish();
   Rng rb = rb_start;
   b.collect(*vb, ac, 1, rb, &bb, &eb);
   b.collect(*vb, ac, 2, rb, &bb, &eb);
@@ -279,12 +284,15 @@ TEST(RolloutTest, SavedCollectorResumesBitForBit) {
 
   Collector wrong(opts(120), 3, 3, 4);
   try {
-    wrong.load(st, "c.");
+    StateArchive w = StateArchive::loading(st, "test");
+    wrong.describe(w);
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), LFD_E_FORMAT);
   }
-  EXPECT_THROW(b.load(LearnerState(), "c."), Error);
+  const LearnerState empty;
+  StateArchive none = StateArchive::loading(empty, "test");
+  EXPECT_THROW(b.describe(none), Error);
 }
 
 TEST(RolloutTest, RejectsMismatchedVectorEnv) {

@@ -2,7 +2,7 @@
 
 #include "core/error.h"
 #include "learners/bc/bc.h"
-#include "learners/learner.h"
+#include "learners/learner_registry.h"
 #include "learners/ppo/ppo.h"
 #include "learners/trpo/trpo.h"
 #include "learners/vins/vins.h"
@@ -39,8 +39,25 @@ std::unique_ptr<Learner> make_learner(const std::string& name, const Config& cfg
 std::unique_ptr<Learner> restore_learner(const LearnerState& state) {
   for (const auto& info : learner_registry())
     if (info.name == state.algorithm) {
-      std::unique_ptr<Learner> l = info.create(state.config);
-      l->load_state(state);
+      std::unique_ptr<Learner> l;
+      try {
+        l = info.create(state.config);
+      } catch (const Error& e) {
+        if (e.code() == LFD_E_OUT_OF_MEMORY) throw;
+        fail(LFD_E_FORMAT, "%s checkpoint: its config is not valid: %s", state.algorithm.c_str(),
+             e.what());
+      }
+      StateArchive ar = StateArchive::loading(state, state.algorithm);
+      try {
+        l->describe_state(ar);
+        ar.finish();
+      } catch (const Error& e) {
+        // The file is what does not fit; the learner's own checks (shapes,
+        // demonstrations) report with other codes.
+        if (e.code() == LFD_E_FORMAT || e.code() == LFD_E_OUT_OF_MEMORY) throw;
+        fail(LFD_E_FORMAT, "%s checkpoint does not describe a valid learner: %s",
+             state.algorithm.c_str(), e.what());
+      }
       return l;
     }
   fail(LFD_E_NOT_FOUND, "checkpoint is for algorithm '%s', which this build does not have",
