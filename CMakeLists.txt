@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(lfd VERSION 1.1.0 LANGUAGES C CXX)
+project(lfd VERSION 1.2.0 LANGUAGES C CXX)
 
 # Keep in step with LFD_VERSION_* in include/lfd/lfd.h (a test checks).
 set(CMAKE_CXX_STANDARD 17)

@@ -1,5 +1,6 @@
 #include "recorder.h"
 
+#include <cfloat>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -57,6 +58,20 @@ Recorder::Recorder(const mjModel* m, mjData* d, const char* mapping, lfd_adapter
   if (info.num_fields == 0)
     for (const lfd_adapter::Field& f : mapping_.fields())
       check(lfd_dataset_set_field(ds, f.name.c_str(), f.offset, f.size), "lfd_dataset_set_field");
+  // The actuators' control ranges become the dataset's action bounds when it
+  // has none (so policies trained on it keep inside them).
+  std::vector<float> low(mapping_.act_dim()), high(mapping_.act_dim());
+  check(lfd_dataset_action_bounds(ds, low.data(), high.data()), "lfd_dataset_action_bounds");
+  bool none = true;
+  for (size_t i = 0; i < low.size(); ++i) none = none && std::isinf(low[i]) && std::isinf(high[i]);
+  if (none && !mapping_.low().empty()) {
+    for (size_t i = 0; i < low.size(); ++i) {
+      low[i] = mapping_.low()[i] <= -FLT_MAX ? -INFINITY : mapping_.low()[i];
+      high[i] = mapping_.high()[i] >= FLT_MAX ? INFINITY : mapping_.high()[i];
+    }
+    check(lfd_dataset_set_action_bounds(ds, low.data(), high.data()),
+          "lfd_dataset_set_action_bounds");
+  }
   obs_.assign(mapping_.obs_dim(), 0.0f);
   next_.assign(mapping_.obs_dim(), 0.0f);
 }

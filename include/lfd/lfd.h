@@ -53,13 +53,13 @@ extern "C" {
 /* ------------------------------------------------------------------------ */
 
 #define LFD_VERSION_MAJOR 1 /* incompatible ABI changes bump this and the SONAME */
-#define LFD_VERSION_MINOR 1 /* compatible additions */
+#define LFD_VERSION_MINOR 2 /* compatible additions */
 #define LFD_VERSION_PATCH 0 /* fixes */
 /* M * 10^6 + m * 10^3 + p */
 #define LFD_VERSION_NUMBER \
   (LFD_VERSION_MAJOR * 1000000 + LFD_VERSION_MINOR * 1000 + LFD_VERSION_PATCH)
 /* Version of the function table returned by lfd_get_api (append-only). */
-#define LFD_ABI_VERSION 2
+#define LFD_ABI_VERSION 3
 
 /** Version of the library actually loaded, as LFD_VERSION_NUMBER encodes it.
  *  A host compiled against this header should refuse a library whose major
@@ -254,6 +254,54 @@ LFD_API lfd_status lfd_dataset_create(uint32_t obs_dim, uint32_t act_dim,
 LFD_API lfd_status lfd_dataset_create_discrete(uint32_t obs_dim,
                                                uint32_t n_actions,
                                                lfd_dataset** out);
+
+/** Creates an empty dataset with the spaces of `env`: its observation size,
+ *  its action space with the bounds, its named observation fields and its
+ *  spec (lfd_dataset_env_spec). A dataset that knows its action bounds gives
+ *  learners what they need to keep their policies' actions inside them.
+ *  Since lfd 1.2 (ABI version 3). Errors: LFD_E_INVALID_HANDLE,
+ *  LFD_E_INVALID_ARGUMENT (out NULL). */
+LFD_API lfd_status lfd_dataset_create_for_env(const lfd_env* env, lfd_dataset** out);
+
+/** Sets the box action bounds: act_dim values each in `low` and `high`
+ *  (-INFINITY / INFINITY for a coordinate without a bound), or both NULL for
+ *  unbounded actions. For datasets a host builds step by step: learners
+ *  (bc's squash=auto, every policy's clip) keep actions inside these bounds.
+ *  Since lfd 1.2. Errors: LFD_E_INVALID_HANDLE, LFD_E_UNSUPPORTED (discrete
+ *  actions), LFD_E_NUMERIC (NaN), LFD_E_INVALID_ARGUMENT (one of low/high
+ *  NULL, or low above high). */
+LFD_API lfd_status lfd_dataset_set_action_bounds(lfd_dataset* ds, const float* low,
+                                                 const float* high);
+
+/** Copies the box action bounds (act_dim floats each; -INFINITY / INFINITY
+ *  where unbounded). Since lfd 1.2. Errors: LFD_E_INVALID_HANDLE,
+ *  LFD_E_UNSUPPORTED (discrete), LFD_E_INVALID_ARGUMENT (NULL output). */
+LFD_API lfd_status lfd_dataset_action_bounds(const lfd_dataset* ds, float* low_out,
+                                             float* high_out);
+
+/** Sets the observation bounds (obs_dim values each, infinities allowed),
+ *  or both NULL for none; stored in the file, for hosts and importers that
+ *  know them. Since lfd 1.2. Errors as lfd_dataset_set_action_bounds. */
+LFD_API lfd_status lfd_dataset_set_observation_bounds(lfd_dataset* ds, const float* low,
+                                                      const float* high);
+
+/** Copies the observation bounds (obs_dim floats each; infinities where
+ *  none are known). Since lfd 1.2. Errors: LFD_E_INVALID_HANDLE,
+ *  LFD_E_INVALID_ARGUMENT (NULL output). */
+LFD_API lfd_status lfd_dataset_observation_bounds(const lfd_dataset* ds, float* low_out,
+                                                  float* high_out);
+
+/** Records which env the episodes come from (an env spec such as
+ *  "mujoco:push"; "" = unknown). lfd_record and lfd_dataset_create_for_env
+ *  set it; policies trained on the dataset carry it as metadata "env".
+ *  Since lfd 1.2. Errors: LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (NULL
+ *  or above 4096 bytes). */
+LFD_API lfd_status lfd_dataset_set_env_spec(lfd_dataset* ds, const char* spec);
+
+/** Copies the env spec like lfd_config_get ("" when unknown). Since lfd 1.2.
+ *  Errors: LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (buffer too small). */
+LFD_API lfd_status lfd_dataset_env_spec(const lfd_dataset* ds, char* buf, size_t capacity,
+                                        size_t* length_out);
 
 /** Names the observation values [offset, offset+size) `name` (for example
  *  "goal"); learners use fields to treat parts of the state differently.
@@ -615,9 +663,11 @@ typedef struct lfd_record_options {
 
 /** Rolls out `policy` (or, if NULL, the env's scripted expert) with noise,
  *  appending the episodes to `ds`. The dataset must match the env's spaces;
- *  its fields are set from the env's if it has none. On error or
+ *  what it does not know yet it takes from the env: the fields, the action
+ *  bounds and the env spec (since 1.2). On error or
  *  cancellation the episodes recorded so far stay in ds.
- *  Errors: LFD_E_INVALID_HANDLE, LFD_E_DIMENSION, LFD_E_INVALID_ARGUMENT
+ *  Errors: LFD_E_INVALID_HANDLE, LFD_E_DIMENSION (other spaces, or action
+ *  bounds that differ from the env's), LFD_E_INVALID_ARGUMENT
  *  (noise or random_prob out of range), LFD_E_UNSUPPORTED (no policy, no
  *  expert and random_prob < 1), LFD_E_STATE (ds has an open episode), LFD_E_CALLBACK,
  *  LFD_E_CANCELLED, LFD_E_NOT_FOUND (only_successful and too few successes). */
@@ -898,6 +948,14 @@ typedef struct lfd_api {
   lfd_status (*vec_env_destroy)(lfd_vec_env*);
   lfd_status (*set_error)(lfd_status, const char*);
   /* ---- end of version 2 (lfd 1.1) ---- */
+  lfd_status (*dataset_create_for_env)(const lfd_env*, lfd_dataset**);
+  lfd_status (*dataset_set_action_bounds)(lfd_dataset*, const float*, const float*);
+  lfd_status (*dataset_action_bounds)(const lfd_dataset*, float*, float*);
+  lfd_status (*dataset_set_observation_bounds)(lfd_dataset*, const float*, const float*);
+  lfd_status (*dataset_observation_bounds)(const lfd_dataset*, float*, float*);
+  lfd_status (*dataset_set_env_spec)(lfd_dataset*, const char*);
+  lfd_status (*dataset_env_spec)(const lfd_dataset*, char*, size_t, size_t*);
+  /* ---- end of version 3 (lfd 1.2) ---- */
 } lfd_api;
 
 /** Returns the function table of version `abi_version` (1 ..

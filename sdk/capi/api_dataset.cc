@@ -1,5 +1,6 @@
 // lfd_dataset_*.
 #include <cmath>
+#include <cstring>
 
 #include "capi/objects.h"
 #include "data/dataset_io.h"
@@ -30,6 +31,27 @@ lfd_dataset* wrap(Dataset* d) {
   return reinterpret_cast<lfd_dataset*>(register_typed(Kind::kDataset, d));
 }
 
+// Bounds given as two arrays of n floats, or both NULL (unbounded).
+void read_bounds(const float* low, const float* high, uint32_t n, std::vector<float>* lo,
+                 std::vector<float>* hi) {
+  if ((low == nullptr) != (high == nullptr))
+    fail(LFD_E_INVALID_ARGUMENT, "give both 'low' and 'high', or neither (unbounded)");
+  if (!low) return;
+  lo->assign(low, low + n);
+  hi->assign(high, high + n);
+}
+
+// n bounds out, -inf / +inf where none are known.
+void write_bounds(const std::vector<float>& lo, const std::vector<float>& hi, uint32_t n,
+                  float* low_out, float* high_out) {
+  require_arg(low_out, "low_out");
+  require_arg(high_out, "high_out");
+  for (uint32_t i = 0; i < n; ++i) {
+    low_out[i] = lo.size() == n ? lo[i] : -INFINITY;
+    high_out[i] = hi.size() == n ? hi[i] : INFINITY;
+  }
+}
+
 }  // namespace
 
 extern "C" {
@@ -58,6 +80,77 @@ LFD_API lfd_status lfd_dataset_create_discrete(uint32_t obs_dim, uint32_t n_acti
     std::unique_ptr<Dataset> d(new Dataset(obs_dim, ActionSpace::discrete(n_actions)));
     *out = wrap(d.get());
     d.release();
+  });
+}
+
+LFD_API lfd_status lfd_dataset_create_for_env(const lfd_env* env, lfd_dataset** out) {
+  return guard("lfd_dataset_create_for_env", [&] {
+    require_arg(out, "out");
+    auto e = lookup<EnvObject>(env, Kind::kEnv, Access::kShared, "env");
+    const EnvSpec& spec = e->env->spec();
+    std::unique_ptr<Dataset> d(new Dataset(spec.obs_dim, spec.act_space));
+    d->fields() = spec.fields;
+    d->set_env(spec.name);
+    *out = wrap(d.get());
+    d.release();
+  });
+}
+
+LFD_API lfd_status lfd_dataset_set_action_bounds(lfd_dataset* ds, const float* low,
+                                                 const float* high) {
+  return guard("lfd_dataset_set_action_bounds", [&] {
+    auto h = dataset_rw(ds);
+    std::vector<float> lo, hi;
+    read_bounds(low, high, h->act_dim(), &lo, &hi);
+    h->set_action_bounds(std::move(lo), std::move(hi));
+  });
+}
+
+LFD_API lfd_status lfd_dataset_action_bounds(const lfd_dataset* ds, float* low_out,
+                                             float* high_out) {
+  return guard("lfd_dataset_action_bounds", [&] {
+    auto h = dataset_ro(ds);
+    const ActionSpace& as = h->action_space();
+    if (as.is_discrete())
+      fail(LFD_E_UNSUPPORTED, "the dataset holds %s actions, which have no bounds",
+           as.describe().c_str());
+    write_bounds(as.low, as.high, as.dim, low_out, high_out);
+  });
+}
+
+LFD_API lfd_status lfd_dataset_set_observation_bounds(lfd_dataset* ds, const float* low,
+                                                      const float* high) {
+  return guard("lfd_dataset_set_observation_bounds", [&] {
+    auto h = dataset_rw(ds);
+    std::vector<float> lo, hi;
+    read_bounds(low, high, h->obs_dim(), &lo, &hi);
+    h->set_observation_bounds(std::move(lo), std::move(hi));
+  });
+}
+
+LFD_API lfd_status lfd_dataset_observation_bounds(const lfd_dataset* ds, float* low_out,
+                                                  float* high_out) {
+  return guard("lfd_dataset_observation_bounds", [&] {
+    auto h = dataset_ro(ds);
+    write_bounds(h->obs_low(), h->obs_high(), h->obs_dim(), low_out, high_out);
+  });
+}
+
+LFD_API lfd_status lfd_dataset_set_env_spec(lfd_dataset* ds, const char* spec) {
+  return guard("lfd_dataset_set_env_spec", [&] {
+    auto h = dataset_rw(ds);
+    require_arg(spec, "spec");
+    if (std::strlen(spec) > 4096)
+      fail(LFD_E_INVALID_ARGUMENT, "spec has %zu bytes; at most 4096", std::strlen(spec));
+    h->set_env(spec);
+  });
+}
+
+LFD_API lfd_status lfd_dataset_env_spec(const lfd_dataset* ds, char* buf, size_t capacity,
+                                        size_t* length_out) {
+  return guard("lfd_dataset_env_spec", [&] {
+    auto h = dataset_ro(ds);
+    copy_string_out(h->env(), buf, capacity, length_out);
   });
 }
 

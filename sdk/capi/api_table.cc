@@ -84,6 +84,14 @@ const lfd_api kApi = {
     lfd_vec_env_info,
     lfd_vec_env_destroy,
     lfd_set_error,
+    // version 3
+    lfd_dataset_create_for_env,
+    lfd_dataset_set_action_bounds,
+    lfd_dataset_action_bounds,
+    lfd_dataset_set_observation_bounds,
+    lfd_dataset_observation_bounds,
+    lfd_dataset_set_env_spec,
+    lfd_dataset_env_spec,
 };
 
 // The v1 table never changes: new calls are appended after
@@ -95,8 +103,12 @@ static_assert(offsetof(lfd_api, policy_metadata_key) == 8 + 64 * sizeof(void*),
 constexpr size_t kV1Size = 8 + 65 * sizeof(void*);
 static_assert(offsetof(lfd_api, config_key) == kV1Size,
               "lfd_api version 2 members must follow the version 1 ones");
-static_assert(sizeof(lfd_api) == 8 + 73 * sizeof(void*), "lfd_api version 2 size changed");
-static_assert(LFD_ABI_VERSION == 2, "add the new version's size here");
+constexpr size_t kV2Size = 8 + 73 * sizeof(void*);
+static_assert(offsetof(lfd_api, dataset_create_for_env) == kV2Size,
+              "lfd_api version 3 members must follow the version 2 ones");
+// Version 3 appended seven calls after set_error.
+static_assert(sizeof(lfd_api) == 8 + 80 * sizeof(void*), "lfd_api version 3 size changed");
+static_assert(LFD_ABI_VERSION == 3, "add the new version's size here");
 
 lfd_api versioned(uint32_t v, size_t size) {
   lfd_api t = kApi;
@@ -111,8 +123,10 @@ extern "C" {
 
 LFD_API const lfd_api* lfd_get_api(uint32_t abi_version) {
   static const lfd_api v1 = versioned(1, kV1Size);
+  static const lfd_api v2 = versioned(2, kV2Size);
   if (abi_version == 1) return &v1;
-  if (abi_version == 2) return &kApi;
+  if (abi_version == 2) return &v2;
+  if (abi_version == 3) return &kApi;
   return nullptr;
 }
 

@@ -34,13 +34,8 @@ struct lfd_policy_info policy_info(const lfd_policy* policy) {
 }
 
 Dataset make_dataset_for(lfd_env* env) {
-  const struct lfd_env_info info = env_info(env);
   lfd_dataset* ds = nullptr;
-  if (info.action_kind == LFD_SPACE_DISCRETE) {
-    check(lfd_dataset_create_discrete(info.obs_dim, info.n_actions, &ds));
-  } else {
-    check(lfd_dataset_create(info.obs_dim, info.act_dim, &ds));
-  }
+  check(lfd_dataset_create_for_env(env, &ds));
   return Dataset(ds);
 }
 

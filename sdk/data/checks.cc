@@ -63,6 +63,22 @@ void check_string_map(const std::map<std::string, std::string>& m, const char* w
   }
 }
 
+void check_bounds(const std::vector<float>& low, const std::vector<float>& high, uint32_t n,
+                  const char* what, lfd_status code) {
+  if (low.empty() && high.empty()) return;
+  if (low.size() != n || high.size() != n)
+    fail(code, "%s bounds have %zu low and %zu high values, expected %u each or none", what,
+         low.size(), high.size(), n);
+  for (uint32_t i = 0; i < n; ++i) {
+    if (std::isnan(low[i]) || std::isnan(high[i]) || low[i] == INFINITY || high[i] == -INFINITY)
+      fail(code, "%s bound %u is [%g, %g]", what, i, static_cast<double>(low[i]),
+           static_cast<double>(high[i]));
+    if (low[i] > high[i])
+      fail(code, "%s bound %u has low %g above high %g", what, i, static_cast<double>(low[i]),
+           static_cast<double>(high[i]));
+  }
+}
+
 void check_action_space(const ActionSpace& s, const char* what, lfd_status code) {
   if (s.kind == LFD_SPACE_BOX) {
     if (s.dim == 0 || s.dim > kMaxDim)

@@ -38,6 +38,11 @@ void check_string_map(const std::map<std::string, std::string>& m, const char* w
 // low <= high.
 void check_action_space(const ActionSpace& s, const char* what, lfd_status code);
 
+// Box bounds of n values each, or both empty: no NaN, no low of +inf or
+// high of -inf, low <= high. `what` names them ("observation").
+void check_bounds(const std::vector<float>& low, const std::vector<float>& high, uint32_t n,
+                  const char* what, lfd_status code);
+
 // validate_fields with every error turned into `code`.
 void check_fields(const std::vector<ObsField>& fields, uint32_t obs_dim, const char* what,
                   lfd_status code);

@@ -1,5 +1,6 @@
 #include "data/dataset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -89,7 +90,55 @@ uint64_t Dataset::total_steps() const {
   return n;
 }
 
-static void check_appendable(const Dataset& dst, const Dataset& src) {
+namespace {
+
+// Throws LFD_E_DIMENSION / LFD_E_NUMERIC / LFD_E_INVALID_ARGUMENT for bounds
+// a caller gives.
+void check_given_bounds(const std::vector<float>& low, const std::vector<float>& high, uint32_t n,
+                        const char* what) {
+  if (low.empty() != high.empty() || (!low.empty() && (low.size() != n || high.size() != n)))
+    fail(LFD_E_DIMENSION, "%s bounds have %zu low and %zu high values, expected %u each", what,
+         low.size(), high.size(), n);
+  for (size_t i = 0; i < low.size(); ++i)
+    if (std::isnan(low[i]) || std::isnan(high[i]))
+      fail(LFD_E_NUMERIC, "%s bound %zu is NaN", what, i);
+  check_bounds(low, high, n, what, LFD_E_INVALID_ARGUMENT);
+}
+
+bool same_values(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin());
+}
+
+std::string bounds_text(const std::vector<float>& low, const std::vector<float>& high) {
+  if (low.empty()) return "unbounded";
+  std::string s;
+  for (size_t i = 0; i < low.size() && i < 4; ++i)
+    s += strformat("%s[%g, %g]", i ? " " : "", static_cast<double>(low[i]),
+                   static_cast<double>(high[i]));
+  return low.size() > 4 ? s + " ..." : s;
+}
+
+}  // namespace
+
+void Dataset::set_action_bounds(std::vector<float> low, std::vector<float> high) {
+  if (act_space_.is_discrete())
+    fail(LFD_E_UNSUPPORTED, "the dataset holds %s actions, which have no bounds",
+         act_space_.describe().c_str());
+  check_given_bounds(low, high, act_space_.dim, "action");
+  act_space_.low = std::move(low);
+  act_space_.high = std::move(high);
+}
+
+void Dataset::set_observation_bounds(std::vector<float> low, std::vector<float> high) {
+  check_given_bounds(low, high, obs_dim_, "observation");
+  obs_low_ = std::move(low);
+  obs_high_ = std::move(high);
+}
+
+// Checks that src can be appended to dst and adopts, into dst, the bounds and
+// env that src knows and dst does not (after every check, so nothing changes
+// on error).
+static void check_appendable(Dataset& dst, const Dataset& src) {
   if (dst.has_open_episode())
     fail(LFD_E_STATE, "cannot append to a dataset with an open episode; end or discard it first");
   if (src.obs_dim() != dst.obs_dim() || !src.action_space().compatible(dst.action_space()))
@@ -98,6 +147,23 @@ static void check_appendable(const Dataset& dst, const Dataset& src) {
          "actions %s",
          src.obs_dim(), src.action_space().describe().c_str(), dst.obs_dim(),
          dst.action_space().describe().c_str());
+  const ActionSpace &a = dst.action_space(), &b = src.action_space();
+  if (!a.low.empty() && !b.low.empty() && (!same_values(a.low, b.low) || !same_values(a.high, b.high)))
+    fail(LFD_E_DIMENSION, "cannot append a dataset with action bounds %s to one with %s",
+         bounds_text(b.low, b.high).c_str(), bounds_text(a.low, a.high).c_str());
+  if (!dst.obs_low().empty() && !src.obs_low().empty() &&
+      (!same_values(dst.obs_low(), src.obs_low()) || !same_values(dst.obs_high(), src.obs_high())))
+    fail(LFD_E_DIMENSION, "cannot append a dataset with observation bounds %s to one with %s",
+         bounds_text(src.obs_low(), src.obs_high()).c_str(),
+         bounds_text(dst.obs_low(), dst.obs_high()).c_str());
+}
+
+static void adopt_spaces(Dataset& dst, const Dataset& src) {
+  if (dst.action_space().low.empty() && !src.action_space().low.empty())
+    dst.set_action_bounds(src.action_space().low, src.action_space().high);
+  if (dst.obs_low().empty() && !src.obs_low().empty())
+    dst.set_observation_bounds(src.obs_low(), src.obs_high());
+  if (dst.env().empty()) dst.set_env(src.env());
 }
 
 void Dataset::append(const Dataset& other) {
@@ -105,6 +171,7 @@ void Dataset::append(const Dataset& other) {
   // Copy first, then move in after reserving: nothing changes if a copy throws.
   std::vector<Episode> copy = other.episodes_;
   episodes_.reserve(episodes_.size() + copy.size());
+  adopt_spaces(*this, other);
   for (auto& ep : copy) episodes_.push_back(std::move(ep));
 }
 
@@ -112,6 +179,7 @@ void Dataset::append(Dataset&& other) {
   if (&other == this) return append(static_cast<const Dataset&>(other));
   check_appendable(*this, other);
   episodes_.reserve(episodes_.size() + other.episodes_.size());
+  adopt_spaces(*this, other);
   for (auto& ep : other.episodes_) episodes_.push_back(std::move(ep));
   other.episodes_.clear();
 }
@@ -210,6 +278,8 @@ void Dataset::validate() const {
     fail(LFD_E_FORMAT, "dataset obs_dim is %u, expected 1..%u", obs_dim_, kMaxDim);
   check_action_space(act_space_, "dataset", LFD_E_FORMAT);
   check_fields(fields_, obs_dim_, "dataset", LFD_E_FORMAT);
+  check_bounds(obs_low_, obs_high_, obs_dim_, "dataset observation", LFD_E_FORMAT);
+  check_text(env_, "dataset env", 0, kMaxSourceBytes, LFD_E_FORMAT);
   check_string_map(metadata_, "dataset metadata", LFD_E_FORMAT);
   for (size_t i = 0; i < episodes_.size(); ++i)
     check_episode(episodes_[i], obs_dim_, act_space_, i, true);

@@ -39,6 +39,16 @@ class Dataset {
   uint32_t obs_dim() const { return obs_dim_; }
   const ActionSpace& action_space() const { return act_space_; }
   uint32_t act_dim() const { return act_space_.dim; }
+  // Box action bounds (act_dim values each; -inf / +inf where a coordinate
+  // is unbounded; both empty = unbounded). LFD_E_UNSUPPORTED for discrete
+  // actions; LFD_E_DIMENSION for another size; LFD_E_NUMERIC for NaN;
+  // LFD_E_INVALID_ARGUMENT for low > high. Unchanged on error.
+  void set_action_bounds(std::vector<float> low, std::vector<float> high);
+  // Observation bounds (obs_dim values each, or both empty = unbounded);
+  // the same checks.
+  const std::vector<float>& obs_low() const { return obs_low_; }
+  const std::vector<float>& obs_high() const { return obs_high_; }
+  void set_observation_bounds(std::vector<float> low, std::vector<float> high);
 
   std::vector<ObsField>& fields() { return fields_; }
   const std::vector<ObsField>& fields() const { return fields_; }
@@ -54,9 +64,11 @@ class Dataset {
   void add_episode(Episode ep);
   uint64_t total_steps() const;
   // Appends every complete episode of `other` (same kind, dim and n; fields
-  // and metadata of this dataset kept). LFD_E_DIMENSION when the spaces
-  // differ, LFD_E_STATE when this dataset has an open episode; unchanged on
-  // error. The rvalue form moves the episodes out of `other`.
+  // and metadata of this dataset kept; bounds and env taken from `other`
+  // when this dataset has none). LFD_E_DIMENSION when the spaces differ or
+  // both have bounds and they differ, LFD_E_STATE when this dataset has an
+  // open episode; unchanged on error. The rvalue form moves the episodes out
+  // of `other`.
   void append(const Dataset& other);
   void append(Dataset&& other);
 
@@ -82,6 +94,7 @@ class Dataset {
   uint32_t obs_dim_ = 0;
   ActionSpace act_space_;
   std::vector<ObsField> fields_;
+  std::vector<float> obs_low_, obs_high_;
   std::string env_;
   std::map<std::string, std::string> metadata_;
   std::vector<Episode> episodes_;

@@ -72,6 +72,17 @@ uint64_t dataset_hash(const Dataset& ds) {
     h.u32(f.offset);
     h.u32(f.size);
   }
+  // Format version 2's additions, only when present: a dataset without them
+  // keeps the digest it had under version 1.
+  if (!ds.obs_low().empty()) {
+    h.str("observation bounds");
+    hash_floats(h, ds.obs_low());
+    hash_floats(h, ds.obs_high());
+  }
+  if (!ds.env().empty()) {
+    h.str("env");
+    h.str(ds.env());
+  }
   h.u64(ds.metadata().size());
   for (const auto& kv : ds.metadata()) {
     h.str(kv.first);
@@ -211,7 +222,9 @@ Dataset load_dataset(const std::string& path) {
     if (info.set_id != first.set_id || info.count != first.count || info.index != k ||
         info.total_episodes != first.total_episodes || part.obs_dim() != merged.obs_dim() ||
         !a.compatible(b) || !same_bits(a.low, b.low) || !same_bits(a.high, b.high) ||
-        part.fields() != merged.fields() || part.metadata() != merged.metadata())
+        part.fields() != merged.fields() || part.metadata() != merged.metadata() ||
+        !same_bits(part.obs_low(), merged.obs_low()) ||
+        !same_bits(part.obs_high(), merged.obs_high()) || part.env() != merged.env())
       fail(LFD_E_FORMAT, "'%s' is not shard %u of the dataset '%s' (it belongs to another save)",
            p.c_str(), k, path.c_str());
     merged.append(std::move(part));

@@ -16,7 +16,8 @@
 namespace lfd {
 
 // Format version written by this lfd; files of versions 1..this load.
-constexpr uint32_t kDatasetFormatVersion = 1;
+// 2 (lfd 1.2): observation bounds and the env spec. Version-1 files load.
+constexpr uint32_t kDatasetFormatVersion = 2;
 // Datasets above this many payload bytes are split into shards, each a
 // complete file: "path", "path.1", "path.2", ...
 constexpr uint64_t kDatasetShardBytes = uint64_t{3} << 29;  // 1.5 GiB

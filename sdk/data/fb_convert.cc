@@ -180,7 +180,8 @@ uint64_t estimate_episode_bytes(const Episode& ep) {
 
 uint64_t estimate_header_bytes(const Dataset& ds) {
   uint64_t n = 1024 + estimate_bytes(ds.metadata()) +
-               8 * (ds.action_space().low.size() + ds.action_space().high.size());
+               8 * (ds.action_space().low.size() + ds.action_space().high.size()) +
+               8 * (ds.obs_low().size() + ds.obs_high().size()) + ds.env().size();
   for (const auto& f : ds.fields()) n += 48 + f.name.size();
   return n;
 }
@@ -202,6 +203,11 @@ Offset<fb::Dataset> write_dataset(FlatBufferBuilder& b, const Dataset& ds, size_
   const auto fields = write_fields(b, ds.fields());
   const auto metadata = write_key_values(b, ds.metadata());
   const auto space = write_action_space(b, ds.action_space());
+  Offset<fb::ObservationSpace> obs_space;
+  if (!ds.obs_low().empty())
+    obs_space = fb::CreateObservationSpace(b, maybe_floats(b, ds.obs_low()),
+                                           maybe_floats(b, ds.obs_high()));
+  const auto env = ds.env().empty() ? Offset<flatbuffers::String>() : b.CreateString(ds.env());
   fb::DatasetBuilder t(b);
   t.add_format_version(kDatasetFormatVersion);
   t.add_obs_dim(ds.obs_dim());
@@ -213,6 +219,8 @@ Offset<fb::Dataset> write_dataset(FlatBufferBuilder& b, const Dataset& ds, size_
   t.add_shard_count(shard.count);
   t.add_shard_set_id(shard.set_id);
   t.add_total_episodes(shard.total_episodes);
+  if (!obs_space.IsNull()) t.add_observation_space(obs_space);
+  if (!env.IsNull()) t.add_env(env);
   return t.Finish();
 }
 
@@ -229,6 +237,12 @@ Dataset read_dataset(const fb::Dataset* t, ShardInfo* shard, const char* what) {
   const ActionSpace space = read_action_space(t->action_space(), what);
   Dataset ds(obs_dim, space);
   ds.fields() = read_fields(t->fields(), what);
+  if (const fb::ObservationSpace* os = t->observation_space()) {
+    std::vector<float> low = read_vector(os->low()), high = read_vector(os->high());
+    check_bounds(low, high, obs_dim, strformat("%s observation", what).c_str(), LFD_E_FORMAT);
+    ds.set_observation_bounds(std::move(low), std::move(high));
+  }
+  ds.set_env(read_string(t->env(), "dataset 'env'", false, kMaxSourceBytes));
   ds.metadata() = read_key_values(t->metadata(), strformat("%s metadata", what).c_str());
   if (t->episodes() != nullptr) {
     for (flatbuffers::uoffset_t i = 0; i < t->episodes()->size(); ++i) {

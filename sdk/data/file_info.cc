@@ -22,16 +22,19 @@ std::string clip_text(const std::string& s, size_t max) {
   return out;
 }
 
+// " bounds [l, h] ..." (the first 8), or " unbounded".
+std::string describe_bounds(const std::vector<float>& low, const std::vector<float>& high) {
+  if (low.empty() || low.size() != high.size()) return " unbounded";
+  std::string out = " bounds";
+  for (size_t i = 0; i < low.size() && i < 8; ++i)
+    out += strformat(" [%g, %g]", static_cast<double>(low[i]), static_cast<double>(high[i]));
+  if (low.size() > 8) out += " ...";
+  return out;
+}
+
 std::string describe_space(const ActionSpace& s) {
   std::string out = s.describe();
-  if (s.low.size() == s.dim && s.high.size() == s.dim && s.dim > 0) {
-    out += " bounds";
-    for (uint32_t i = 0; i < s.dim && i < 8; ++i)
-      out += strformat(" [%g, %g]", static_cast<double>(s.low[i]), static_cast<double>(s.high[i]));
-    if (s.dim > 8) out += " ...";
-  } else if (!s.is_discrete()) {
-    out += " unbounded";
-  }
+  if (!s.is_discrete()) out += describe_bounds(s.low, s.high);
   return out;
 }
 
@@ -74,9 +77,11 @@ std::string header_line(const EnvelopeHeader& h, uint64_t bytes) {
 
 std::string describe_dataset(const Dataset& ds) {
   std::string out;
-  out += strformat("  observations: %u values; fields: %s\n", ds.obs_dim(),
+  out += strformat("  observations: %u values%s; fields: %s\n", ds.obs_dim(),
+                   ds.obs_low().empty() ? "" : describe_bounds(ds.obs_low(), ds.obs_high()).c_str(),
                    describe_fields(ds.fields()).c_str());
   out += strformat("  actions: %s\n", describe_space(ds.action_space()).c_str());
+  if (!ds.env().empty()) out += strformat("  env: %s\n", clip_text(ds.env(), 200).c_str());
   if (!ds.metadata().empty()) out += "  metadata:\n" + describe_map(ds.metadata(), "    ");
   out += strformat("  episodes: %zu, steps: %llu, digest %s\n", ds.episodes().size(),
                    static_cast<unsigned long long>(ds.total_steps()), dataset_digest(ds).c_str());

@@ -67,6 +67,11 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
   if (!ds.action_space().compatible(es.act_space))
     fail(LFD_E_DIMENSION, "dataset holds %s actions, env '%s' expects %s",
          ds.action_space().describe().c_str(), es.name.c_str(), es.act_space.describe().c_str());
+  const ActionSpace& da = ds.action_space();
+  if (!da.low.empty() && !es.act_space.low.empty() &&
+      (da.low != es.act_space.low || da.high != es.act_space.high))
+    fail(LFD_E_DIMENSION, "dataset's action bounds differ from env '%s''s; record into a dataset "
+         "made for this env (lfd_dataset_create_for_env)", es.name.c_str());
   if (policy) {
     check_compatible(*policy, env);
   } else if (!es.has_expert && opt.random_prob < 1.0f) {
@@ -90,7 +95,11 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
     fail(LFD_E_INVALID_ARGUMENT, "quality_level is %d; expected -1..1000", opt.quality_level);
   if (opt.episodes == 0) return;
 
+  // The dataset learns the env's spaces it does not know yet.
   if (ds.fields().empty()) ds.fields() = es.fields;
+  if (da.low.empty() && !es.act_space.low.empty())
+    ds.set_action_bounds(es.act_space.low, es.act_space.high);
+  if (ds.env().empty()) ds.set_env(es.name);
   auto& meta = ds.metadata();
   if (!meta.count("task")) meta["task"] = es.name;
   if (!meta.count("generator")) meta["generator"] = "lfd_record";

@@ -18,6 +18,13 @@ void Learner::add_demonstrations(const Dataset& ds) {
     if (!first.action_space().compatible(ds.action_space()))
       fail(LFD_E_DIMENSION, "dataset holds %s actions, earlier demonstrations hold %s",
            ds.action_space().describe().c_str(), first.action_space().describe().c_str());
+    for (const Dataset& d : demos_) {
+      const ActionSpace &a = d.action_space(), &b = ds.action_space();
+      if (!a.low.empty() && !b.low.empty() && (a.low != b.low || a.high != b.high))
+        fail(LFD_E_DIMENSION,
+             "dataset has other action bounds than earlier demonstrations (recorded on '%s' "
+             "and '%s'?)", ds.env().c_str(), d.env().c_str());
+    }
   }
   if (env_) {
     if (env_->spec().obs_dim != ds.obs_dim())

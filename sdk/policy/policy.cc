@@ -114,6 +114,7 @@ void Policy::act(const float* obs, float* act) const {
   if (procedure_) {
     output_to_action(out, base);
     procedure_->act(*this, obs, xn, base, act);
+    snap_.act_space.clip(act);  // whatever the procedure chose stays inside the bounds
   } else {
     output_to_action(out, act);
   }

@@ -18,6 +18,8 @@
 #define LFD_ABI_V1_LAST_SLOT policy_metadata_key
 #define LFD_ABI_V2_TABLE_SIZE 592
 #define LFD_ABI_V2_LAST_SLOT set_error
+#define LFD_ABI_V3_TABLE_SIZE 648
+#define LFD_ABI_V3_LAST_SLOT dataset_env_spec
 
 /* S(type, size) */
 #define LFD_ABI_STRUCT_SIZES(S)  \
@@ -213,7 +215,14 @@
   T(vec_env_step, lfd_vec_env_step, 560)                             \
   T(vec_env_info, lfd_vec_env_info, 568)                             \
   T(vec_env_destroy, lfd_vec_env_destroy, 576)                       \
-  T(set_error, lfd_set_error, 584)
+  T(set_error, lfd_set_error, 584)                                   \
+  T(dataset_create_for_env, lfd_dataset_create_for_env, 592)         \
+  T(dataset_set_action_bounds, lfd_dataset_set_action_bounds, 600)   \
+  T(dataset_action_bounds, lfd_dataset_action_bounds, 608)           \
+  T(dataset_set_observation_bounds, lfd_dataset_set_observation_bounds, 616) \
+  T(dataset_observation_bounds, lfd_dataset_observation_bounds, 624) \
+  T(dataset_set_env_spec, lfd_dataset_set_env_spec, 632)             \
+  T(dataset_env_spec, lfd_dataset_env_spec, 640)
 
 /* M(macro, value): macro values are part of the ABI (they are compiled into hosts). */
 #define LFD_ABI_MACROS(M)                                                       \

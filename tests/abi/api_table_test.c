@@ -19,9 +19,15 @@ int main(void) {
     printf("FAIL: lfd_get_api(LFD_ABI_VERSION) returned NULL: %s\n", lfd_last_error());
     return 1;
   }
-  if (api->struct_size < LFD_ABI_V2_TABLE_SIZE) {
-    printf("FAIL: version-2 table has struct_size %lu, expected at least %d\n",
-           (unsigned long)api->struct_size, LFD_ABI_V2_TABLE_SIZE);
+  if (api->struct_size < LFD_ABI_V3_TABLE_SIZE) {
+    printf("FAIL: version-3 table has struct_size %lu, expected at least %d\n",
+           (unsigned long)api->struct_size, LFD_ABI_V3_TABLE_SIZE);
+    return 1;
+  }
+  if (lfd_get_api(2) == NULL || lfd_get_api(2)->struct_size != LFD_ABI_V2_TABLE_SIZE ||
+      lfd_get_api(2)->abi_version != 2) {
+    printf("FAIL: lfd_get_api(2) must serve the version-2 table of %d bytes\n",
+           LFD_ABI_V2_TABLE_SIZE);
     return 1;
   }
   if (lfd_get_api(1) == NULL || lfd_get_api(1)->struct_size != LFD_ABI_V1_TABLE_SIZE) {

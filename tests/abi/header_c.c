@@ -44,8 +44,11 @@ static void compile_time_checks(void) {
   LFD_CHECK(
       offsetof(lfd_api, LFD_ABI_V2_LAST_SLOT) + sizeof(void (*)(void)) == LFD_ABI_V2_TABLE_SIZE,
       "version-2 table size");
-#if LFD_ABI_VERSION == 2
-  LFD_CHECK(sizeof(lfd_api) == LFD_ABI_V2_TABLE_SIZE, "sizeof(lfd_api) for version 2");
+  LFD_CHECK(
+      offsetof(lfd_api, LFD_ABI_V3_LAST_SLOT) + sizeof(void (*)(void)) == LFD_ABI_V3_TABLE_SIZE,
+      "version-3 table size");
+#if LFD_ABI_VERSION == 3
+  LFD_CHECK(sizeof(lfd_api) == LFD_ABI_V3_TABLE_SIZE, "sizeof(lfd_api) for version 3");
 #endif
 #endif
   LFD_CHECK(sizeof(lfd_api) >= LFD_ABI_V1_TABLE_SIZE, "the table only grows");

@@ -23,7 +23,7 @@ std::string first_task() {
 
 TEST(Loader, MujocoSpecGoesThroughTheAdapterLibrary) {
   const std::string task = first_task();
-  if (task.empty()) GTEST_SKIP() << "the task suite has no task yet";
+  ASSERT_FALSE(task.empty()) << "the task suite has no task";
   lfd_env* loaded = nullptr;
   ASSERT_EQ(lfd_env_create(("mujoco:" + task).c_str(), nullptr, &loaded), LFD_OK)
       << lfd_last_error();
@@ -47,7 +47,6 @@ TEST(Loader, MujocoSpecGoesThroughTheAdapterLibrary) {
 TEST(Loader, UnknownTaskIsNotFound) {
   lfd_env* env = nullptr;
   const lfd_status rc = lfd_env_create("mujoco:no_such_task", nullptr, &env);
-  if (rc == LFD_E_UNSUPPORTED) GTEST_SKIP() << "loader: " << lfd_last_error();
   EXPECT_EQ(rc, LFD_E_NOT_FOUND) << lfd_last_error();
   EXPECT_NE(std::string(lfd_last_error()).find("no_such_task"), std::string::npos);
 }

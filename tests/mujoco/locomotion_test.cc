@@ -723,7 +723,6 @@ TEST(Locomotion, CreatedBySpecThroughLfdEnvCreate) {
   lfd_env* env = nullptr;
   const lfd_status rc =
       lfd_env_create("mujoco:hopper?reward=sparse_progress&unit=0.5", nullptr, &env);
-  if (rc == LFD_E_UNSUPPORTED) GTEST_SKIP() << "adapter not loadable yet: " << lfd_last_error();
   ASSERT_EQ(rc, LFD_OK) << lfd_last_error();
   struct lfd_env_info info = LFD_ENV_INFO_INIT;
   ASSERT_EQ(lfd_env_info(env, &info), LFD_OK);

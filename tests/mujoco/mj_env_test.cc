@@ -236,7 +236,7 @@ TEST(MjEnv, EmbeddedModels) {
   for (const std::string& n : names) {
     EXPECT_FALSE(embedded_model_text(n).empty()) << n;
   }
-  if (names.empty()) GTEST_SKIP() << "no model embedded yet";
+  ASSERT_FALSE(names.empty()) << "no model is embedded";
   // Every embedded model compiles (the tasks' models are checked here too).
   for (const std::string& n : names) {
     mjModel* m = nullptr;

@@ -157,6 +157,32 @@ class DatasetTest(unittest.TestCase):
                     box.append(ds)
                 self.assertEqual(ctx.exception.status_name, "LFD_E_DIMENSION")
 
+    def test_spaces_for_env_bounds_and_env_spec(self):
+        env = lfd.Env("builtin:point_reach")
+        ds = lfd.Dataset.for_env(env)
+        self.assertEqual(ds.env_spec, "builtin:point_reach")
+        self.assertEqual([list(b) for b in ds.action_bounds()],
+                         [list(b) for b in env.action_bounds()])
+        self.assertEqual([f[0] for f in ds.fields()], [f[0] for f in env.fields()])
+        low, high = ds.observation_bounds()
+        self.assertTrue(all(math.isinf(v) for v in list(low) + list(high)))
+        with lfd.Dataset(3, 2) as host:
+            host.set_action_bounds([-1, -2], [1, 2])
+            host.set_observation_bounds([0, 0, 0], [1, 1, math.inf])
+            host.env_spec = "myengine:arm"
+            fill(host)
+            path = os.path.join(self.tmp.name, "spaces.lfdd")
+            host.save(path)
+            back = lfd.Dataset.load(path)
+            self.assertEqual([list(b) for b in back.action_bounds()], [[-1.0, -2.0], [1.0, 2.0]])
+            self.assertEqual(back.observation_bounds()[1][2], math.inf)
+            self.assertEqual(back.env_spec, "myengine:arm")
+            with self.assertRaises(lfd.LFDError) as ctx:
+                host.set_action_bounds([2, 0], [1, 1])
+            self.assertEqual(ctx.exception.status_name, "LFD_E_INVALID_ARGUMENT")
+            host.set_action_bounds(None, None)
+            self.assertEqual(list(host.action_bounds()[0]), [-math.inf, -math.inf])
+
     def test_create_errors(self):
         with self.assertRaises(lfd.LFDError) as ctx:
             lfd.Dataset(0, 2)

@@ -24,7 +24,7 @@ from .info import (DatasetInfo, EnvInfo, EpisodeInfo, EvalResult, LevelInfo, Pol
 from .learner import Learner, learners
 from .policy import Policy
 
-__version__ = "1.1.0"
+__version__ = "1.2.0"
 
 
 def version():

@@ -17,7 +17,7 @@ from ._errors import LFDError
 
 # The header version this binding was written against.
 BINDING_VERSION_MAJOR = 1
-BINDING_VERSION_MINOR = 0
+BINDING_VERSION_MINOR = 2
 BINDING_VERSION_NUMBER = BINDING_VERSION_MAJOR * 1000000 + BINDING_VERSION_MINOR * 1000
 
 OK = 0
@@ -240,6 +240,13 @@ PROTOTYPES = {
     "lfd_vec_env_info": (_S, [c_handle, ctypes.POINTER(EnvInfoStruct), c_uint32_p]),
     "lfd_vec_env_destroy": (_S, [c_handle]),
     "lfd_set_error": (_S, [_S, _cp]),
+    "lfd_dataset_create_for_env": (_S, [c_handle, c_handle_p]),
+    "lfd_dataset_set_action_bounds": (_S, [c_handle, c_float_p, c_float_p]),
+    "lfd_dataset_action_bounds": (_S, [c_handle, c_float_p, c_float_p]),
+    "lfd_dataset_set_observation_bounds": (_S, [c_handle, c_float_p, c_float_p]),
+    "lfd_dataset_observation_bounds": (_S, [c_handle, c_float_p, c_float_p]),
+    "lfd_dataset_set_env_spec": (_S, [c_handle, _cp]),
+    "lfd_dataset_env_spec": (_S, [c_handle, ctypes.c_char_p, _sz, c_size_t_p]),
 }
 
 

@@ -43,6 +43,14 @@ class Dataset(Handle):
         return cls(_ptr=ptr)
 
     @classmethod
+    def for_env(cls, env):
+        """An empty dataset with env's spaces: observation size, action space
+        with its bounds, named fields and spec."""
+        ptr = new_handle()
+        N.check(N.lib.lfd_dataset_create_for_env(env._h, ctypes.byref(ptr)))
+        return cls(_ptr=ptr)
+
+    @classmethod
     def load(cls, path):
         """Loads and fully verifies an .lfdd file (LFD_E_FORMAT if corrupt)."""
         ptr = new_handle()
@@ -56,6 +64,43 @@ class Dataset(Handle):
         ptr = new_handle()
         N.check(N.lib.lfd_dataset_load_memory(data, len(data), ctypes.byref(ptr)))
         return cls(_ptr=ptr)
+
+    def set_action_bounds(self, low, high):
+        """Box action bounds (act_dim values each; +-inf for none), or
+        (None, None) for unbounded."""
+        self._set_bounds(N.lib.lfd_dataset_set_action_bounds, low, high, self.act_dim)
+
+    def action_bounds(self):
+        """(low, high) of the box actions, +-inf where unbounded."""
+        low, high = FloatOut(self.act_dim), FloatOut(self.act_dim)
+        N.check(N.lib.lfd_dataset_action_bounds(self._h, low.ptr, high.ptr))
+        return low.value(), high.value()
+
+    def set_observation_bounds(self, low, high):
+        """Observation bounds (obs_dim values each), or (None, None)."""
+        self._set_bounds(N.lib.lfd_dataset_set_observation_bounds, low, high, self.obs_dim)
+
+    def observation_bounds(self):
+        """(low, high) of the observations, +-inf where none are known."""
+        low, high = FloatOut(self.obs_dim), FloatOut(self.obs_dim)
+        N.check(N.lib.lfd_dataset_observation_bounds(self._h, low.ptr, high.ptr))
+        return low.value(), high.value()
+
+    def _set_bounds(self, fn, low, high, n):
+        if low is None and high is None:
+            N.check(fn(self._h, None, None))
+            return
+        lo, hi = FloatIn(low, n, "low"), FloatIn(high, n, "high")
+        N.check(fn(self._h, lo.ptr, hi.ptr))
+
+    @property
+    def env_spec(self):
+        """The env spec the episodes were recorded on ("" = unknown)."""
+        return N.get_string(N.lib.lfd_dataset_env_spec, self._h, None)
+
+    @env_spec.setter
+    def env_spec(self, spec):
+        N.check(N.lib.lfd_dataset_set_env_spec(self._h, N.encode(spec, "spec")))
 
     def set_field(self, name, offset, size):
         """Names observation values [offset, offset+size)."""

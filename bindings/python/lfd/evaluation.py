@@ -35,10 +35,7 @@ def record(env, dataset=None, *, episodes=10, seed=0, quality_level=0, noise=0.0
     the probability per step of a uniform random action instead (at 1 no
     policy or expert is needed)."""
     if dataset is None:
-        if env.discrete:
-            dataset = Dataset.create_discrete(env.obs_dim, env.n_actions)
-        else:
-            dataset = Dataset.create(env.obs_dim, env.act_dim)
+        dataset = Dataset.for_env(env)
     options = N.RecordOptionsStruct()
     options.episodes = episodes
     options.seed = seed

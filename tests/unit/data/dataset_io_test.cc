@@ -365,11 +365,11 @@ TEST(DatasetIoMalformed, ShardFieldsAndVersions) {
   r.shard_count = 2;
   expect_bad(r, "shard 0 of 2");
   r = RawDataset();
-  r.format_version = 2;
-  expect_bad(r, "format_version 2 is newer");
+  r.format_version = 3;
+  expect_bad(r, "format_version 3 is newer");
   r = RawDataset();
-  r.envelope_version = 2;
-  expect_bad(r, "format version 2 is not supported");
+  r.envelope_version = 3;
+  expect_bad(r, "format version 3 is not supported");
 }
 
 TEST(DatasetIoMalformed, NotADatasetFlatBuffer) {

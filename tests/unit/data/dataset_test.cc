@@ -207,5 +207,45 @@ TEST(Dataset, AppendChecksSpacesAndState) {
   EXPECT_EQ(a.episodes().size(), 11u);
 }
 
+TEST(Dataset, BoundsAreCheckedAndSetOnlyWhenValid) {
+  Dataset ds(2, ActionSpace::box(2));
+  expect_error(LFD_E_DIMENSION, "action bounds have 1 low and 1 high values, expected 2",
+               [&] { ds.set_action_bounds({0}, {1}); });
+  expect_error(LFD_E_NUMERIC, "action bound 1 is NaN",
+               [&] { ds.set_action_bounds({0, NAN}, {1, 1}); });
+  expect_error(LFD_E_INVALID_ARGUMENT, "action bound 0 has low 2 above high 1",
+               [&] { ds.set_action_bounds({2, 0}, {1, 1}); });
+  expect_error(LFD_E_DIMENSION, "observation bounds",
+               [&] { ds.set_observation_bounds({0, 0}, {}); });
+  EXPECT_TRUE(ds.action_space().low.empty());  // unchanged by the failed calls
+  ds.set_action_bounds({-1, -INFINITY}, {1, INFINITY});
+  EXPECT_FALSE(ds.action_space().bounded());  // one coordinate is unbounded
+  ds.set_observation_bounds({-5, -5}, {5, 5});
+  EXPECT_EQ(ds.obs_high(), (std::vector<float>{5, 5}));
+  ds.set_action_bounds({}, {});  // back to unbounded
+  EXPECT_TRUE(ds.action_space().low.empty());
+  Dataset d(2, ActionSpace::discrete(3));
+  expect_error(LFD_E_UNSUPPORTED, "discrete(3)", [&] { d.set_action_bounds({0}, {1}); });
+}
+
+TEST(Dataset, AppendAdoptsTheSpacesItLacksAndRefusesOtherBounds) {
+  Dataset a(3, ActionSpace::box(2));
+  Dataset b = test::make_dataset(2);  // bounds [-1, 1] [-2, 2]
+  b.set_env("builtin:test");
+  b.set_observation_bounds({-1, -1, -1}, {1, 1, 1});
+  a.append(b);
+  EXPECT_EQ(a.action_space().low, (std::vector<float>{-1, -2}));
+  EXPECT_EQ(a.obs_low(), (std::vector<float>{-1, -1, -1}));
+  EXPECT_EQ(a.env(), "builtin:test");
+  Dataset c = test::make_dataset(1);
+  c.set_action_bounds({-3, -3}, {3, 3});
+  expect_error(LFD_E_DIMENSION, "action bounds [-3, 3] [-3, 3] to one with [-1, 1] [-2, 2]",
+               [&] { a.append(c); });
+  Dataset e = test::make_dataset(1);
+  e.set_observation_bounds({0, 0, 0}, {1, 1, 1});
+  expect_error(LFD_E_DIMENSION, "observation bounds", [&] { a.append(e); });
+  EXPECT_EQ(a.episodes().size(), 2u);  // unchanged by the refusals
+}
+
 }  // namespace
 }  // namespace lfd

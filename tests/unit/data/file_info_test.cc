@@ -20,7 +20,7 @@ TEST(FileInfo, DescribesDatasetPerLevel) {
   const Dataset ds = test::make_dataset(4);
   const auto img = serialize_dataset(ds);
   const std::string s = describe_bytes(img.data(), img.size());
-  EXPECT_TRUE(has(s, "dataset file (LFDD), format version 1")) << s;
+  EXPECT_TRUE(has(s, "dataset file (LFDD), format version 2")) << s;
   EXPECT_TRUE(has(s, "observations: 3 values; fields: pos[0..2), goal[2..3)")) << s;
   EXPECT_TRUE(has(s, "actions: box(2) bounds [-1, 1] [-2, 2]")) << s;
   EXPECT_TRUE(has(s, "task = unit")) << s;

@@ -1,13 +1,17 @@
-// Golden files of format version 1 (tests/data/golden_v1.lfdd, .lfdp).
+// Golden files: format version 1 (tests/data/golden_v1.lfdd, .lfdp, lfd 1.0)
+// and the dataset's format version 2 (golden_v2.lfdd, lfd 1.2: observation
+// bounds and the env spec).
 //
-// THESE FILES MUST NEVER BE REGENERATED FOR V1. They are what lfd 1.0 wrote;
+// THESE FILES MUST NEVER BE REGENERATED. They are what those versions wrote;
 // every later lfd must load them with exactly this content. If a test here
 // fails, the loader broke compatibility: fix the loader, not the files. A new
-// format version gets new files (golden_v2.*) next to these.
+// format version gets new files (golden_vN.*) next to these.
 //
 // The generator is the DISABLED_ test at the end (see tests/data/README.md).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "data/atomic_file.h"
@@ -25,6 +29,7 @@ using test::expect_error;
 
 const std::string kDatasetPath = std::string(LFD_TEST_DATA_DIR) + "/golden_v1.lfdd";
 const std::string kPolicyPath = std::string(LFD_TEST_DATA_DIR) + "/golden_v1.lfdp";
+const std::string kDatasetV2Path = std::string(LFD_TEST_DATA_DIR) + "/golden_v2.lfdd";
 
 // The content of golden_v1.lfdd, as literals.
 Dataset golden_dataset() {
@@ -63,6 +68,16 @@ Dataset golden_dataset() {
 
 // The digest of golden_dataset(); fixed forever (it is stored in snapshots).
 const char kGoldenDatasetDigest[] = "57fef7a0f97bb077";
+
+// The content of golden_v2.lfdd: the v1 content with what version 2 adds
+// (observation bounds, one coordinate unbounded; the env spec).
+Dataset golden_dataset_v2() {
+  Dataset ds = golden_dataset();
+  ds.set_observation_bounds({-1.0f, -INFINITY, 0.0f}, {1.0f, INFINITY, 1.0f});
+  ds.set_env("builtin:point_reach?max_steps=3");
+  ds.metadata()["sdk_version"] = "1.2.0";
+  return ds;
+}
 
 // The content of golden_v1.lfdp, as literals.
 PolicySnapshot golden_policy() {
@@ -108,6 +123,9 @@ constexpr size_t kDatasetBytes = 928;
 constexpr uint32_t kDatasetCrc = 0x79267827;
 constexpr size_t kPolicyBytes = 800;
 constexpr uint32_t kPolicyCrc = 0x47029ea5;
+constexpr size_t kDatasetV2Bytes = 1016;
+constexpr uint32_t kDatasetV2Crc = 0xa75b3fc7;
+const char kGoldenDatasetV2Digest[] = "7c221a14ddc2ef86";
 
 TEST(Golden, FilesAreTheShippedBytes) {
   const auto d = read_file(kDatasetPath);
@@ -116,6 +134,31 @@ TEST(Golden, FilesAreTheShippedBytes) {
   const auto p = read_file(kPolicyPath);
   EXPECT_EQ(p.size(), kPolicyBytes);
   EXPECT_EQ(crc32c(p.data(), p.size()), kPolicyCrc);
+  const auto d2 = read_file(kDatasetV2Path);
+  EXPECT_EQ(d2.size(), kDatasetV2Bytes);
+  EXPECT_EQ(crc32c(d2.data(), d2.size()), kDatasetV2Crc);
+}
+
+TEST(Golden, DatasetV2LoadsWithExactContent) {
+  const Dataset ds = load_dataset(kDatasetV2Path);
+  test::expect_same_dataset(golden_dataset_v2(), ds);
+  EXPECT_EQ(ds.env(), "builtin:point_reach?max_steps=3");
+  EXPECT_EQ(ds.obs_low()[1], -INFINITY);
+  EXPECT_EQ(dataset_digest(ds), kGoldenDatasetV2Digest);
+  const std::string d = describe_file(kDatasetV2Path);
+  EXPECT_NE(d.find("dataset file (LFDD), format version 2"), std::string::npos) << d;
+  EXPECT_NE(d.find("observations: 3 values bounds [-1, 1] [-inf, inf] [0, 1]"), std::string::npos)
+      << d;
+  EXPECT_NE(d.find("env: builtin:point_reach?max_steps=3"), std::string::npos) << d;
+}
+
+TEST(Golden, DatasetV1SavesAsV2WithItsDigestKept) {
+  // A version-1 dataset has neither addition: its digest (stored in the
+  // snapshots trained on it) is the same under version 2.
+  const Dataset v1 = load_dataset(kDatasetPath);
+  const auto img = serialize_dataset(v1);
+  EXPECT_EQ(dataset_digest(parse_dataset(img.data(), img.size())), kGoldenDatasetDigest);
+  EXPECT_NE(dataset_digest(golden_dataset_v2()), kGoldenDatasetDigest);
 }
 
 TEST(Golden, DatasetV1LoadsWithExactContent) {
@@ -201,6 +244,7 @@ void expect_all_corruptions_rejected(const std::string& path, bool policy) {
 
 TEST(Golden, EveryTruncationAndBitFlipOfTheDatasetIsRejected) {
   expect_all_corruptions_rejected(kDatasetPath, false);
+  expect_all_corruptions_rejected(kDatasetV2Path, false);
 }
 
 TEST(Golden, EveryTruncationAndBitFlipOfThePolicyIsRejected) {
@@ -210,7 +254,7 @@ TEST(Golden, EveryTruncationAndBitFlipOfThePolicyIsRejected) {
 // Behind a valid envelope (checksums recomputed) corrupted payloads reach the
 // Verifier and the meaning checks: each must load or be LFD_E_FORMAT, never
 // crash or throw anything else. (Some flips, e.g. in a float, stay valid.)
-void expect_resealed_flips_handled(const std::string& path, bool policy) {
+void expect_resealed_flips_handled(const std::string& path, bool policy, uint32_t version) {
   const std::vector<uint8_t> file = read_file(path);
   std::vector<uint8_t> payload(file.begin() + kEnvelopeHeaderBytes, file.end());
   const char* kind = policy ? kKindPolicy : kKindDataset;
@@ -218,7 +262,7 @@ void expect_resealed_flips_handled(const std::string& path, bool policy) {
   // Every third bit: each byte, varying bit positions, a third of the time.
   for (size_t bit = 0; bit < payload.size() * 8; bit += 3, ++tried) {
     payload[bit / 8] ^= static_cast<uint8_t>(1u << (bit % 8));
-    const auto img = seal_envelope(kind, 1, payload.data(), payload.size());
+    const auto img = seal_envelope(kind, version, payload.data(), payload.size());
     try {
       if (policy)
         parse_policy(img.data(), img.size());
@@ -235,17 +279,18 @@ void expect_resealed_flips_handled(const std::string& path, bool policy) {
 }
 
 TEST(Golden, ResealedPayloadBitFlipsAreHandled) {
-  expect_resealed_flips_handled(kDatasetPath, false);
-  expect_resealed_flips_handled(kPolicyPath, true);
+  expect_resealed_flips_handled(kDatasetPath, false, 1);
+  expect_resealed_flips_handled(kPolicyPath, true, 1);
+  expect_resealed_flips_handled(kDatasetV2Path, false, 2);
 }
 
-// The generator. Run once for v1, never again:
+// The generator of the current version's files (v1's were written by lfd
+// 1.0 and are never written again). Run once per format version:
 //   lfd_data_tests --gtest_also_run_disabled_tests --gtest_filter=Golden.DISABLED_WriteGoldenFiles
 TEST(Golden, DISABLED_WriteGoldenFiles) {
-  const Dataset ds = golden_dataset();
-  ASSERT_EQ(dataset_digest(ds), kGoldenDatasetDigest);
-  save_dataset(ds, kDatasetPath);
-  save_policy(golden_policy(), kPolicyPath);
+  const Dataset ds = golden_dataset_v2();
+  save_dataset(ds, kDatasetV2Path);
+  std::printf("golden_v2.lfdd: digest %s\n", dataset_digest(ds).c_str());
 }
 
 }  // namespace

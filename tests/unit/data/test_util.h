@@ -156,6 +156,9 @@ inline void expect_same_dataset(const Dataset& a, const Dataset& b) {
   EXPECT_TRUE(same_bits(a.action_space().low, b.action_space().low));
   EXPECT_TRUE(same_bits(a.action_space().high, b.action_space().high));
   EXPECT_EQ(a.fields(), b.fields());
+  EXPECT_TRUE(same_bits(a.obs_low(), b.obs_low()));
+  EXPECT_TRUE(same_bits(a.obs_high(), b.obs_high()));
+  EXPECT_EQ(a.env(), b.env());
   EXPECT_EQ(a.metadata(), b.metadata());
   ASSERT_EQ(a.episodes().size(), b.episodes().size());
   for (size_t i = 0; i < a.episodes().size(); ++i) {
