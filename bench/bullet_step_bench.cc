@@ -16,7 +16,7 @@
 #include "adapter_options.h"
 #include "adapter_rng.h"
 #include "lfd/lfd.h"
-#include "tasks.h"
+#include "bt_tasks.h"
 
 namespace {
 

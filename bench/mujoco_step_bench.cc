@@ -28,7 +28,7 @@
 #include "embedded_models.h"
 #include "lfd/lfd.h"
 #include "mj_env.h"
-#include "tasks.h"
+#include "mj_tasks.h"
 
 namespace {
 

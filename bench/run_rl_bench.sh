@@ -1,28 +1,30 @@
 #!/usr/bin/env bash
 # Online RL on mujoco:hopper for 1M env steps, 3 seeds, with three
-# configurations: the `ppo` learner's defaults (SB3's; what `lfd expert train`
-# uses for hopper), RL Zoo's tuned Hopper-v3 PPO preset, and the `trpo`
+# configurations: the `ppo` learner's defaults (SB3's PPO hyperparameters with
+# observation and reward normalization and a linear lr decay; what `lfd expert
+# train` uses for hopper), RL Zoo's tuned Hopper-v3 PPO preset, and the `trpo`
 # learner's defaults. Per run: total wall time, its split into
 # simulation (timed inside the env's reset/step, bench/capi_ppo_bench.cc) and
 # learning, the deterministic return at the end (10 episodes); the training-
 # return curves of all runs as one plot. Writes docs/results/rl.md and
 # docs/results/rl_hopper.svg (never edit them by hand: re-run this).
 #   bench/run_rl_bench.sh [BUILD_DIR] (default build/bench)
-#   SEEDS="0 1 2" STEPS=1000000 CONFIGS="sb3_default rl_zoo trpo" (defaults)
-#   Each run's result and curve are kept in RUNS_DIR (default BUILD_DIR/rl_runs)
-#   and not rerun while they exist (RERUN=1 reruns), so configs can be run
-#   at different times; the table covers every run of CONFIGS in RUNS_DIR.
+#   SEEDS="0 1 2" STEPS=1000000 CONFIGS="ppo_default rl_zoo trpo" (defaults)
+#   Each run's result (JSON, with the commit it ran on) and curve (CSV) are
+#   kept in RUNS_DIR (default docs/results/raw/rl, committed beside the table)
+#   and not rerun while they exist (RERUN=1 reruns), so configs can be run at
+#   different times; the table covers every run of CONFIGS in RUNS_DIR.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${1:-$ROOT/build/bench}"
 SEEDS="${SEEDS:-0 1 2}"
 STEPS="${STEPS:-1000000}"
-CONFIGS="${CONFIGS:-sb3_default rl_zoo trpo}"
+CONFIGS="${CONFIGS:-ppo_default rl_zoo trpo}"
 OUT="$ROOT/docs/results/rl.md"
 SVG="$ROOT/docs/results/rl_hopper.svg"
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$BUILD" -j"$(nproc)" --target lfd lfd_cli lfd_mujoco bench_capi_ppo_bench >/dev/null
-RUNS_DIR="${RUNS_DIR:-$BUILD/rl_runs}"
+RUNS_DIR="${RUNS_DIR:-$ROOT/docs/results/raw/rl}"
 mkdir -p "$RUNS_DIR"
 TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
@@ -36,7 +38,7 @@ algo_of() {
 
 config_of() {
   case "$1" in
-    sb3_default | trpo) echo "" ;;
+    ppo_default | trpo) echo "" ;;
     # RL Zoo hyperparams/ppo.yml, Hopper-v3 (as sdk/cli/expert.cc's preset).
     rl_zoo) echo "steps_per_rollout=512 minibatch_size=32 gamma=0.999 lr=9.80828e-05
                   lr_schedule=constant ent_coef=0.00229519 clip=0.2 epochs=5 lambda=0.99
@@ -61,8 +63,9 @@ for c in $CONFIGS; do
         --config eval_every=0 >"$run.tmp"
       # The 1-minute load average before and after the run (other work on the
       # machine distorts the timings).
-      /usr/bin/python3 -c 'import json,sys; r=json.loads(open(sys.argv[1]).read()); r["load"]=[float(sys.argv[2]), float(open("/proc/loadavg").read().split()[0])]; print(json.dumps(r))' \
-        "$run.tmp" "$load0" >"$run.json"
+      /usr/bin/python3 -c 'import json,sys; r=json.loads(open(sys.argv[1]).read()); r["load"]=[float(sys.argv[2]), float(open("/proc/loadavg").read().split()[0])]; r["commit"]=sys.argv[3]; r["tree_clean"]=sys.argv[4]=="clean"; print(json.dumps(r))' \
+        "$run.tmp" "$load0" "$(git -C "$ROOT" rev-parse --short HEAD)" \
+        "$(test -z "$(git -C "$ROOT" status --porcelain --untracked-files=no)" && echo clean || echo dirty)" >"$run.json"
       rm -f "$run.tmp"
     fi
     cat "$run.json" >>"$TMP/runs.jsonl"
@@ -80,7 +83,7 @@ out, steps, commit, ncpu = sys.argv[2:6]
 def ms(xs):
     m = statistics.mean(xs)
     return "%.1f ± %.1f" % (m, statistics.stdev(xs) if len(xs) > 1 else 0.0)
-names = {"sb3_default": "`ppo` defaults (SB3): 64,64 tanh, 2048 steps/rollout, 10 epochs, minibatch 64",
+names = {"ppo_default": "`ppo` defaults (SB3's hyperparameters: 64,64 tanh, 2048 steps/rollout, 10 epochs, minibatch 64; plus obs/reward normalization and linear lr decay)",
          "rl_zoo": "`ppo` with RL Zoo's Hopper-v3 preset: 256,256 relu, 512 steps/rollout, 5 epochs, minibatch 32",
          "trpo": "`trpo` defaults: 64,64 tanh, 2048 steps/rollout, max KL 0.01, CG 20, L-BFGS critic"}
 L = ["# Online RL engine: PPO and TRPO on `mujoco:hopper`", "",

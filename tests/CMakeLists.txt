@@ -12,7 +12,7 @@ foreach(area core nn data env policy rl eval learners)
     target_link_libraries(lfd_${area}_tests PRIVATE lfd_${area} GTest::gtest_main)
     target_include_directories(lfd_${area}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(lfd_${area}_tests PRIVATE
-      LFD_TEST_DATA_DIR="${LFD_TEST_DATA_DIR}")
+      LFD_TEST_DATA_DIR="${LFD_TEST_DATA_DIR}" LFD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     target_compile_options(lfd_${area}_tests PRIVATE ${LFD_WARNINGS})
     gtest_discover_tests(lfd_${area}_tests DISCOVERY_TIMEOUT 120
                          PROPERTIES LABELS "unit;${area}")
@@ -75,6 +75,15 @@ foreach(adapter mujoco bullet)
 endforeach()
 
 add_subdirectory(python)
+
+# The layout rules (unique basenames, include layering, namespaces, include
+# guards; docs/ARCHITECTURE.md), and a self-test that each rule fires.
+find_program(LFD_LAYOUT_PYTHON python3 HINTS /usr/bin REQUIRED)
+add_test(NAME layout.rules
+  COMMAND ${LFD_LAYOUT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.py ${CMAKE_SOURCE_DIR})
+add_test(NAME layout.rules_self_test
+  COMMAND ${LFD_LAYOUT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.py --self-test)
+set_tests_properties(layout.rules layout.rules_self_test PROPERTIES LABELS layout)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/abi/CMakeLists.txt)
   add_subdirectory(abi)

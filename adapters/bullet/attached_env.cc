@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "adapter_error.h"
-#include "mapping.h"
+#include "bt_mapping.h"
 #include "world_bodies.h"
 
 namespace lfd_bullet {

@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "adapter_error.h"
-#include "tasks.h"
+#include "bt_tasks.h"
 
 namespace lfd_bullet {
 

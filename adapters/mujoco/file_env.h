@@ -8,7 +8,7 @@
 #include <string>
 
 #include "adapter_options.h"
-#include "mapping.h"
+#include "mj_mapping.h"
 #include "mj_env.h"
 
 namespace lfd_mujoco {

@@ -9,7 +9,7 @@
 
 #include "adapter_error.h"
 #include "mj_env.h"
-#include "tasks.h"
+#include "mj_tasks.h"
 
 namespace lfd_mujoco {
 

@@ -5,6 +5,6 @@
 #ifndef LFD_ADAPTERS_MUJOCO_LOCOMOTION_H_
 #define LFD_ADAPTERS_MUJOCO_LOCOMOTION_H_
 
-#include "tasks.h"
+#include "mj_tasks.h"
 
 #endif  // LFD_ADAPTERS_MUJOCO_LOCOMOTION_H_

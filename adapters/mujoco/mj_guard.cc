@@ -8,7 +8,7 @@
 
 namespace lfd_mujoco {
 
-namespace guard_detail {
+namespace internal {
 namespace {
 
 constexpr size_t kMessageMax = 1024;
@@ -96,15 +96,15 @@ void fail(const char* what, lfd_status code) {
   lfd_adapter::raise(code, "%s: MuJoCo error: %s", what, tl_error);
 }
 
-}  // namespace guard_detail
+}  // namespace internal
 
 const char* last_warning() noexcept {
-  return guard_detail::tl_warning_count > 0 ? guard_detail::tl_warning : "";
+  return internal::tl_warning_count > 0 ? internal::tl_warning : "";
 }
-int warning_count() noexcept { return guard_detail::tl_warning_count; }
+int warning_count() noexcept { return internal::tl_warning_count; }
 void clear_warning() noexcept {
-  guard_detail::tl_warning_count = 0;
-  guard_detail::tl_warning[0] = '\0';
+  internal::tl_warning_count = 0;
+  internal::tl_warning[0] = '\0';
 }
 
 mjModel* load_xml(const char* file, const mjVFS* vfs) {

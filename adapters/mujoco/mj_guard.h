@@ -45,7 +45,7 @@
 
 namespace lfd_mujoco {
 
-namespace guard_detail {
+namespace internal {
 
 struct Frame {
   std::jmp_buf env;
@@ -67,23 +67,23 @@ __attribute__((noinline)) bool run_frame(Frame* f, Fn* fn) {
   return true;
 }
 
-}  // namespace guard_detail
+}  // namespace internal
 
 // Runs fn() with MuJoCo errors turned into AdapterError(code) carrying
 // MuJoCo's message; `what` names the call in the message ("mj_step").
 template <typename Fn>
 void guarded(const char* what, lfd_status code, Fn&& fn) {
-  guard_detail::Frame frame;
-  guard_detail::enter(&frame);
+  internal::Frame frame;
+  internal::enter(&frame);
   bool ok = false;
   try {
-    ok = guard_detail::run_frame(&frame, &fn);
+    ok = internal::run_frame(&frame, &fn);
   } catch (...) {
-    guard_detail::leave(&frame);
+    internal::leave(&frame);
     throw;
   }
-  guard_detail::leave(&frame);
-  if (!ok) guard_detail::fail(what, code);
+  internal::leave(&frame);
+  if (!ok) internal::fail(what, code);
 }
 
 template <typename Fn>

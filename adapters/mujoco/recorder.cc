@@ -155,7 +155,7 @@ void Recorder::end(uint32_t end_flags) {
   open_ = false;
 }
 
-namespace recorder_registry {
+namespace internal {
 namespace {
 
 std::mutex g_mutex;
@@ -202,6 +202,6 @@ std::unique_ptr<Recorder> remove(const void* h) {
   return r;
 }
 
-}  // namespace recorder_registry
+}  // namespace internal
 
 }  // namespace lfd_mujoco

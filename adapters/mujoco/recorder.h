@@ -15,7 +15,7 @@
 
 #include "adapter_options.h"
 #include "lfd/lfd.h"
-#include "mapping.h"
+#include "mj_mapping.h"
 
 namespace lfd_mujoco {
 
@@ -59,7 +59,7 @@ class Recorder {
 };
 
 // The live recorder handles.
-namespace recorder_registry {
+namespace internal {
 // Takes ownership; returns the handle.
 void* add(std::unique_ptr<Recorder> r);
 // The recorder of handle h, marked busy until release(); throws
@@ -68,7 +68,7 @@ Recorder* acquire(const void* h);
 void release(const void* h) noexcept;
 // Removes and returns the recorder (LFD_E_INVALID_HANDLE, LFD_E_BUSY).
 std::unique_ptr<Recorder> remove(const void* h);
-}  // namespace recorder_registry
+}  // namespace internal
 
 }  // namespace lfd_mujoco
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "capi/registry.h"
+#include "capi/handle_registry.h"
 #include "core/error.h"
 #include "core/space.h"
 #include "lfd/lfd.h"

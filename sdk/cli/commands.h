@@ -1,8 +1,8 @@
 // The subcommands of `lfd`. main.cc parses the command line into these
 // option structs; each run_* returns the process exit status and reports
 // failures by throwing Failure or UsageError (see handles.h).
-#ifndef LFD_CLI_COMMANDS_H_
-#define LFD_CLI_COMMANDS_H_
+#ifndef LFD_SDK_CLI_COMMANDS_H_
+#define LFD_SDK_CLI_COMMANDS_H_
 
 #include <cstdint>
 #include <string>
@@ -131,4 +131,4 @@ void check_can_write(const std::string& path, bool force);
 
 }  // namespace lfd::cli
 
-#endif  // LFD_CLI_COMMANDS_H_
+#endif  // LFD_SDK_CLI_COMMANDS_H_

@@ -1,8 +1,8 @@
 // Reading the learning-curve CSV files the online learners write
 // (docs/curves.md): a header line of column names, then one row of numbers
 // per iteration, empty cells for "no value".
-#ifndef LFD_CLI_CSV_H_
-#define LFD_CLI_CSV_H_
+#ifndef LFD_SDK_CLI_CSV_H_
+#define LFD_SDK_CLI_CSV_H_
 
 #include <string>
 #include <vector>
@@ -26,4 +26,4 @@ CurveTable read_curve_table(const std::string& path);
 
 }  // namespace lfd::cli
 
-#endif  // LFD_CLI_CSV_H_
+#endif  // LFD_SDK_CLI_CSV_H_

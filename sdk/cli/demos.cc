@@ -14,7 +14,7 @@
 #include "commands.h"
 #include "experts.h"
 #include "handles.h"
-#include "progress.h"
+#include "progress_printer.h"
 #include "table.h"
 
 namespace lfd::cli {

@@ -1,6 +1,6 @@
 // `lfd expert train`: PPO on a task's dense reward with the task's preset
-// (RL Zoo's tuned PPO hyperparameters where it has them, SB3's defaults
-// otherwise; docs/experts.md), saving the final policy and, optionally,
+// (RL Zoo's tuned PPO hyperparameters where it has them, the ppo learner's
+// defaults otherwise; docs/experts.md), saving the final policy and, optionally,
 // earlier snapshots as weaker demonstrators. `lfd expert list`: what
 // demonstrator each task has.
 #include <algorithm>
@@ -11,7 +11,7 @@
 #include "commands.h"
 #include "experts.h"
 #include "handles.h"
-#include "progress.h"
+#include "progress_printer.h"
 #include "table.h"
 
 namespace lfd::cli {
@@ -25,16 +25,16 @@ struct Preset {
 
 // Per task, what gave the better demonstrator (docs/experts.md): RL Zoo's tuned PPO (rl-baselines3-zoo,
 // hyperparams/ppo.yml, with VecNormalize = our normalize_obs /
-// normalize_reward defaults, one env, constant learning rate) or SB3's
-// defaults (the learner's own, with a linear learning-rate decay).
+// normalize_reward defaults, one env, constant learning rate) or the ppo
+// learner's defaults (SB3's hyperparameters, normalized, lr decayed linearly).
 const std::vector<Preset>& presets() {
   static const std::vector<Preset> kPresets = {
       // With RL Zoo's Hopper-v3 preset our runs learned to stand still; the
       // defaults hop (docs/results/rl.md compares the two over 3 seeds).
-      {"mujoco:hopper", "SB3's PPO defaults", {}},
+      {"mujoco:hopper", "ppo defaults", {}},
       // The same for Walker2d-v3's preset: it fell within about half the
       // horizon where the defaults walk the whole episode.
-      {"mujoco:walker2d", "SB3's PPO defaults", {}},
+      {"mujoco:walker2d", "ppo defaults", {}},
       {"mujoco:halfcheetah",
        "RL Zoo PPO HalfCheetah-v3",
        {"steps_per_rollout=512", "minibatch_size=64", "gamma=0.98", "lr=2.0633e-05",
@@ -43,10 +43,10 @@ const std::vector<Preset>& presets() {
         "activation=relu", "hidden=256,256"}},
       // RL Zoo's Ant-v3 entry is SB3's defaults with a constant learning rate;
       // the linear decay gave the steadier walker here.
-      {"mujoco:ant", "SB3's PPO defaults", {}},
+      {"mujoco:ant", "ppo defaults", {}},
       // 1M-step runs lost their balance late in training; 300k steps with the
       // learning rate decayed to 0 by then gave the steadier demonstrator.
-      {"mujoco:inverted_double_pendulum", "SB3's PPO defaults, 300k steps", {"steps=300000"}},
+      {"mujoco:inverted_double_pendulum", "ppo defaults, 300k steps", {"steps=300000"}},
   };
   return kPresets;
 }
@@ -112,7 +112,7 @@ int run_expert_train(const ExpertTrainOptions& o) {
   Learner learner(raw);
   check(lfd_learner_set_env(learner.get(), env.get()));
   std::printf("training a PPO expert on %s with %s\n", env_info(env.get()).name,
-              preset ? preset->origin : "SB3's PPO defaults");
+              preset ? preset->origin : "ppo defaults");
 
   const auto start = std::chrono::steady_clock::now();
   ProgressPrinter progress("expert " + o.env, "steps");

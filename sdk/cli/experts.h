@@ -3,8 +3,8 @@
 // after the task without options ("mujoco:hopper?reward=sparse_progress" ->
 // "mujoco_hopper.lfdp"; reward variants share the dense-reward expert), with
 // "@STEPS" before the extension for the earlier snapshots it kept.
-#ifndef LFD_CLI_EXPERTS_H_
-#define LFD_CLI_EXPERTS_H_
+#ifndef LFD_SDK_CLI_EXPERTS_H_
+#define LFD_SDK_CLI_EXPERTS_H_
 
 #include <cstdint>
 #include <string>
@@ -26,4 +26,4 @@ std::string find_expert(const std::string& dir, const std::string& env_spec,
 
 }  // namespace lfd::cli
 
-#endif  // LFD_CLI_EXPERTS_H_
+#endif  // LFD_SDK_CLI_EXPERTS_H_

@@ -3,8 +3,8 @@
 // The CLI is a host like any other: it sees only include/lfd/lfd.h. Every lfd
 // call goes through check(), which turns a failed status into a Failure that
 // main() prints as "lfd: error: LFD_E_...: <message>" and exits with 1.
-#ifndef LFD_CLI_HANDLES_H_
-#define LFD_CLI_HANDLES_H_
+#ifndef LFD_SDK_CLI_HANDLES_H_
+#define LFD_SDK_CLI_HANDLES_H_
 
 #include <functional>
 #include <memory>
@@ -81,4 +81,4 @@ Config make_config(const std::vector<std::string>& items);
 
 }  // namespace lfd::cli
 
-#endif  // LFD_CLI_HANDLES_H_
+#endif  // LFD_SDK_CLI_HANDLES_H_

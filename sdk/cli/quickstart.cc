@@ -12,7 +12,7 @@
 
 #include "commands.h"
 #include "handles.h"
-#include "progress.h"
+#include "progress_printer.h"
 #include "table.h"
 
 namespace lfd::cli {

@@ -1,8 +1,8 @@
 // A small SVG line-chart writer for `lfd plot`: stacked panels sharing one
 // legend, each series a mean line with an optional min..max band. Pure text
 // output, deterministic (fixed layout, fixed number formatting).
-#ifndef LFD_CLI_SVG_H_
-#define LFD_CLI_SVG_H_
+#ifndef LFD_SDK_CLI_SVG_H_
+#define LFD_SDK_CLI_SVG_H_
 
 #include <string>
 #include <vector>
@@ -42,4 +42,4 @@ std::string render_svg(const Chart& chart);
 
 }  // namespace lfd::cli
 
-#endif  // LFD_CLI_SVG_H_
+#endif  // LFD_SDK_CLI_SVG_H_

@@ -1,6 +1,6 @@
 // Plain-text output helpers: aligned tables and number formatting.
-#ifndef LFD_CLI_TABLE_H_
-#define LFD_CLI_TABLE_H_
+#ifndef LFD_SDK_CLI_TABLE_H_
+#define LFD_SDK_CLI_TABLE_H_
 
 #include <cstdint>
 #include <string>
@@ -30,4 +30,4 @@ bool file_exists(const std::string& path);
 
 }  // namespace lfd::cli
 
-#endif  // LFD_CLI_TABLE_H_
+#endif  // LFD_SDK_CLI_TABLE_H_

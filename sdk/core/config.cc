@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace lfd {
 
@@ -192,18 +193,6 @@ std::string ConfigReader::get_choice(const std::string& key, const std::string& 
        v.c_str(), list.c_str());
 }
 
-static std::vector<std::string> split_commas(const std::string& s) {
-  std::vector<std::string> parts;
-  size_t i = 0;
-  while (i <= s.size()) {
-    size_t j = s.find(',', i);
-    if (j == std::string::npos) j = s.size();
-    parts.push_back(s.substr(i, j - i));
-    i = j + 1;
-  }
-  return parts;
-}
-
 std::vector<int64_t> ConfigReader::get_int_list(const std::string& key,
                                                 const std::vector<int64_t>& def,
                                                 int64_t lo, int64_t hi) {
@@ -218,7 +207,7 @@ std::vector<int64_t> ConfigReader::get_int_list(const std::string& key,
   if (it != cfg_.end()) {
     v.clear();
     if (!it->second.empty() && it->second != "none") {
-      for (const auto& p : split_commas(it->second)) {
+      for (const auto& p : split(it->second, ',')) {
         int64_t x;
         if (!parse_int(p, &x) || x < lo || x > hi)
           fail(LFD_E_CONFIG,
@@ -248,7 +237,7 @@ std::vector<double> ConfigReader::get_double_list(const std::string& key,
   if (it != cfg_.end()) {
     v.clear();
     if (!it->second.empty()) {
-      for (const auto& p : split_commas(it->second)) {
+      for (const auto& p : split(it->second, ',')) {
         double x;
         if (!parse_double(p, &x))
           fail(LFD_E_CONFIG, "%s: '%s' = '%s' must be a comma-separated list of numbers",

@@ -14,7 +14,7 @@
 namespace lfd {
 namespace {
 
-using namespace fbio;
+using namespace internal;
 
 template <typename Slot, typename T>
 std::map<std::string, std::vector<T>> read_slots(const Vector<Offset<Slot>>* v, const char* what) {

@@ -110,7 +110,7 @@ std::vector<std::vector<uint8_t>> serialize_dataset_shards(const Dataset& ds,
     fail(LFD_E_INVALID_ARGUMENT, "cannot save an invalid dataset: %s", e.what());
   }
   if (shard_bytes == 0 || shard_bytes > kDatasetShardBytes) shard_bytes = kDatasetShardBytes;
-  const uint64_t header = fbio::estimate_header_bytes(ds);
+  const uint64_t header = internal::estimate_header_bytes(ds);
   if (header > shard_bytes / 2)
     fail(LFD_E_UNSUPPORTED,
          "dataset fields and metadata take about %llu bytes, too many for one "
@@ -121,7 +121,7 @@ std::vector<std::vector<uint8_t>> serialize_dataset_shards(const Dataset& ds,
   uint64_t used = header;
   const auto& eps = ds.episodes();
   for (size_t i = 0; i < eps.size(); ++i) {
-    const uint64_t n = fbio::estimate_episode_bytes(eps[i]);
+    const uint64_t n = internal::estimate_episode_bytes(eps[i]);
     if (header + n > shard_bytes)
       fail(LFD_E_UNSUPPORTED,
            "episode %zu takes about %llu bytes, more than one shard holds (%llu)", i,
@@ -138,13 +138,13 @@ std::vector<std::vector<uint8_t>> serialize_dataset_shards(const Dataset& ds,
   for (uint32_t k = 0; k < count; ++k) {
     const size_t first = starts[k];
     const size_t last = k + 1 < count ? starts[k + 1] : eps.size();
-    fbio::ShardInfo info;
+    internal::ShardInfo info;
     info.index = k;
     info.count = count;
     info.set_id = set_id;
     info.total_episodes = eps.size();
     flatbuffers::FlatBufferBuilder b(1024);
-    out.push_back(finish_image(b, fbio::write_dataset(b, ds, first, last, info)));
+    out.push_back(finish_image(b, internal::write_dataset(b, ds, first, last, info)));
   }
   return out;
 }
@@ -159,9 +159,9 @@ std::vector<uint8_t> serialize_dataset(const Dataset& ds) {
 
 Dataset parse_dataset_shard(const uint8_t* data, size_t size, DatasetShardInfo* info) {
   const AlignedBuffer buf = open_envelope(data, size, kKindDataset, kDatasetFormatVersion);
-  const fb::Dataset* root = fbio::verify_root<fb::Dataset>(buf, fb::DatasetIdentifier(), "dataset");
-  fbio::ShardInfo s;
-  Dataset ds = fbio::read_dataset(root, &s, "dataset");
+  const fb::Dataset* root = internal::verify_root<fb::Dataset>(buf, fb::DatasetIdentifier(), "dataset");
+  internal::ShardInfo s;
+  Dataset ds = internal::read_dataset(root, &s, "dataset");
   if (info) {
     info->index = s.index;
     info->count = s.count;

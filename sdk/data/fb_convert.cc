@@ -6,7 +6,7 @@
 #include "data/dataset_io.h"
 
 namespace lfd {
-namespace fbio {
+namespace internal {
 namespace {
 
 Offset<Vector<float>> maybe_floats(FlatBufferBuilder& b, const std::vector<float>& v) {
@@ -293,5 +293,5 @@ Dataset read_dataset(const fb::Dataset* t, ShardInfo* shard, const char* what) {
   return ds;
 }
 
-}  // namespace fbio
+}  // namespace internal
 }  // namespace lfd

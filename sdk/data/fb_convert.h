@@ -21,7 +21,7 @@
 #include "schemas/policy_generated.h"
 
 namespace lfd {
-namespace fbio {
+namespace internal {
 
 using flatbuffers::FlatBufferBuilder;
 using flatbuffers::Offset;
@@ -109,7 +109,7 @@ Dataset read_dataset(const fb::Dataset* t, ShardInfo* shard, const char* what);
 uint64_t estimate_episode_bytes(const Episode& ep);
 uint64_t estimate_header_bytes(const Dataset& ds);
 
-}  // namespace fbio
+}  // namespace internal
 }  // namespace lfd
 
 #endif  // LFD_SDK_DATA_FB_CONVERT_H_

@@ -18,12 +18,12 @@ std::vector<uint8_t> serialize_policy(const PolicySnapshot& snap) {
     fail(LFD_E_INVALID_ARGUMENT, "cannot save an invalid policy: %s", e.what());
   }
   const uint64_t estimate =
-      4096 + fbio::estimate_bytes(snap.networks) + fbio::estimate_bytes(snap.metadata) +
+      4096 + internal::estimate_bytes(snap.networks) + internal::estimate_bytes(snap.metadata) +
       4 * (snap.obs_shift.size() + snap.obs_scale.size()) + 64 * snap.procedure_params.size();
   if (estimate > kMaxPayloadBytes - (uint64_t{64} << 20))
     fail(LFD_E_UNSUPPORTED, "policy takes about %llu bytes, more than one file holds (2 GiB)",
          static_cast<unsigned long long>(estimate));
-  using namespace fbio;
+  using namespace internal;
   FlatBufferBuilder b(4096);
   const auto algorithm = b.CreateString(snap.algorithm);
   const auto space = write_action_space(b, snap.act_space);
@@ -66,7 +66,7 @@ std::vector<uint8_t> serialize_policy(const PolicySnapshot& snap) {
 PolicySnapshot parse_policy(const uint8_t* data, size_t size) {
   const char* what = "policy";
   const AlignedBuffer buf = open_envelope(data, size, kKindPolicy, PolicySnapshot::kFormatVersion);
-  const fb::Policy* p = fbio::verify_root<fb::Policy>(buf, fb::PolicyIdentifier(), what);
+  const fb::Policy* p = internal::verify_root<fb::Policy>(buf, fb::PolicyIdentifier(), what);
   PolicySnapshot s;
   s.format_version = p->format_version();
   if (s.format_version == 0)
@@ -74,32 +74,32 @@ PolicySnapshot parse_policy(const uint8_t* data, size_t size) {
   if (s.format_version > PolicySnapshot::kFormatVersion)
     fail(LFD_E_FORMAT, "policy: format_version %u is newer than this lfd reads (%u)",
          s.format_version, PolicySnapshot::kFormatVersion);
-  s.algorithm = fbio::read_string(p->algorithm(), "policy 'algorithm'", true, kMaxNameBytes);
+  s.algorithm = internal::read_string(p->algorithm(), "policy 'algorithm'", true, kMaxNameBytes);
   s.obs_dim = p->obs_dim();
   if (s.obs_dim == 0) fail(LFD_E_FORMAT, "policy: required field 'obs_dim' is missing");
-  s.act_space = fbio::read_action_space(p->action_space(), what);
-  s.fields = fbio::read_fields(p->fields(), what);
-  s.obs_shift = fbio::read_vector(p->obs_shift());
-  s.obs_scale = fbio::read_vector(p->obs_scale());
+  s.act_space = internal::read_action_space(p->action_space(), what);
+  s.fields = internal::read_fields(p->fields(), what);
+  s.obs_shift = internal::read_vector(p->obs_shift());
+  s.obs_scale = internal::read_vector(p->obs_scale());
   s.obs_clip = p->obs_clip();
   if (p->networks() == nullptr) fail(LFD_E_FORMAT, "policy: required field 'networks' is missing");
-  s.networks = fbio::read_networks(p->networks(), what);
+  s.networks = internal::read_networks(p->networks(), what);
   s.head = static_cast<HeadKind>(static_cast<uint8_t>(p->head()));
   s.squash = static_cast<Squash>(static_cast<uint8_t>(p->squash()));
-  s.log_std = fbio::read_vector(p->log_std());
+  s.log_std = internal::read_vector(p->log_std());
   s.act_kind = p->act_kind();
-  s.procedure = fbio::read_string(p->procedure(), "policy 'procedure'", false, kMaxNameBytes);
+  s.procedure = internal::read_string(p->procedure(), "policy 'procedure'", false, kMaxNameBytes);
   if (p->procedure_params() != nullptr) {
     for (flatbuffers::uoffset_t i = 0; i < p->procedure_params()->size(); ++i) {
       const fb::NamedDouble* nd = p->procedure_params()->Get(i);
       std::string key =
-          fbio::read_string(nd->key(), strformat("policy procedure parameter %u 'key'", i).c_str(),
+          internal::read_string(nd->key(), strformat("policy procedure parameter %u 'key'", i).c_str(),
                             true, kMaxKeyBytes);
       if (!s.procedure_params.emplace(key, nd->value()).second)
         fail(LFD_E_FORMAT, "policy procedure parameter '%s' is given twice", key.c_str());
     }
   }
-  s.metadata = fbio::read_key_values(p->metadata(), "policy metadata");
+  s.metadata = internal::read_key_values(p->metadata(), "policy metadata");
   s.validate();
   return s;
 }

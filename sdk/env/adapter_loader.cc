@@ -11,6 +11,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "env/callback_env.h"
 
 namespace lfd {
@@ -39,21 +40,6 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
   return s;
-}
-
-// The non-empty parts of `list` between `sep` characters (NULL = none).
-std::vector<std::string> split_nonempty(const char* list, char sep) {
-  std::vector<std::string> out;
-  if (list == nullptr) return out;
-  const std::string s = list;
-  size_t i = 0;
-  while (i < s.size()) {
-    size_t j = s.find(sep, i);
-    if (j == std::string::npos) j = s.size();
-    if (j > i) out.push_back(s.substr(i, j - i));
-    i = j + 1;
-  }
-  return out;
 }
 
 LoadedAdapter open_adapter(const std::string& prefix) {
@@ -88,7 +74,7 @@ LoadedAdapter open_adapter(const std::string& prefix) {
       a.prefix = prefix;
       a.path = path;
       a.table = t;
-      a.tasks = split_nonempty(t->tasks, ',');
+      a.tasks = split_nonempty(t->tasks ? t->tasks : "", ',');
       return a;
     }
   }
@@ -104,7 +90,7 @@ LoadedAdapter open_adapter(const std::string& prefix) {
 }  // namespace
 
 std::vector<std::string> adapter_search_dirs() {
-  std::vector<std::string> dirs = split_nonempty(std::getenv("LFD_ADAPTER_PATH"), ':');
+  std::vector<std::string> dirs = split_nonempty(std::getenv("LFD_ADAPTER_PATH") ? std::getenv("LFD_ADAPTER_PATH") : "", ':');
   const std::string own = own_dir();
   if (!own.empty() && std::find(dirs.begin(), dirs.end(), own) == dirs.end())
     dirs.push_back(own);

@@ -11,7 +11,7 @@
 
 #include "adapter_error.h"
 #include "adapter_rng.h"
-#include "tasks.h"
+#include "bt_tasks.h"
 
 namespace lfd_bullet_test {
 

@@ -6,7 +6,7 @@
 #include <functional>
 #include <thread>
 
-#include "capi/test_util.h"
+#include "capi/capi_test_util.h"
 
 using lfd_test::point_reach_demos;
 using lfd_test::train_bc;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "capi/test_util.h"
+#include "capi/capi_test_util.h"
 
 using lfd_test::TempDir;
 

@@ -1,5 +1,5 @@
 // Calls that list what an object holds: fields, metadata keys, tasks, algorithms.
-#include "capi/test_util.h"
+#include "capi/capi_test_util.h"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // lfd_record through the C API: the versioned options struct and epsilon-random actions.
 #include <cstddef>
 
-#include "capi/test_util.h"
+#include "capi/capi_test_util.h"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // LFD_E_FORMAT, a failed save leaves the old file byte-identical.
 #include <sys/stat.h>
 
-#include "capi/test_util.h"
+#include "capi/capi_test_util.h"
 
 using lfd_test::point_reach_demos;
 using lfd_test::read_all;

@@ -20,7 +20,7 @@
 #include "adapter_rng.h"
 #include "lfd/lfd.h"
 #include "mj_env.h"
-#include "tasks.h"
+#include "mj_tasks.h"
 #include "mujoco/mj_test_util.h"
 
 namespace lfd_mujoco {

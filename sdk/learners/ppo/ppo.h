@@ -17,7 +17,7 @@
 #include "learners/actor_critic_learner.h"
 #include "rl/actor_critic.h"
 #include "rl/env_view.h"
-#include "rl/ppo.h"
+#include "rl/ppo_update.h"
 #include "rl/rollout.h"
 
 namespace lfd {

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "nn/affine_fold.h"
 #include "nn/losses.h"
 
@@ -14,17 +15,11 @@ namespace {
 const char* kOwner = "learner 'vins'";
 const std::string kAlgo = "vins";
 
+// The field names of a comma-separated key, spaces around them ignored.
 std::vector<std::string> split_names(const std::string& s) {
   std::vector<std::string> out;
-  std::string cur;
-  for (char c : s + ",") {
-    if (c == ',') {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else if (c != ' ') {
-      cur += c;
-    }
-  }
+  for (const std::string& part : split(s, ','))
+    if (!trim(part).empty()) out.push_back(trim(part));
   return out;
 }
 

@@ -9,7 +9,7 @@
 #include <cerrno>
 #include <fstream>
 
-#include "test_util.h"
+#include "data_test_util.h"
 
 namespace lfd {
 namespace {

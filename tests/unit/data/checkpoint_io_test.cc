@@ -10,7 +10,7 @@
 #include "data/envelope.h"
 #include "data/fb_convert.h"
 #include "schemas/checkpoint_generated.h"
-#include "test_util.h"
+#include "data_test_util.h"
 
 namespace lfd {
 namespace {
@@ -93,7 +93,7 @@ TEST(CheckpointIo, InvalidStatesAreRefused) {
 
 // Hand-built checkpoints inside a valid envelope.
 TEST(CheckpointIoMalformed, RejectsBadContent) {
-  using namespace fbio;
+  using namespace internal;
   auto image = [](auto&& fill) {
     FlatBufferBuilder b;
     fill(b);

@@ -11,7 +11,7 @@
 #include "data/envelope.h"
 #include "schemas/dataset_generated.h"
 #include "schemas/policy_generated.h"
-#include "test_util.h"
+#include "data_test_util.h"
 
 namespace lfd {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "test_util.h"
+#include "data_test_util.h"
 
 namespace lfd {
 namespace {

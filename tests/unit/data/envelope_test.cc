@@ -5,7 +5,7 @@
 #include <cstring>
 
 #include "data/crc32c.h"
-#include "test_util.h"
+#include "data_test_util.h"
 
 namespace lfd {
 namespace {

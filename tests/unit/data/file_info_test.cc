@@ -5,7 +5,7 @@
 #include "data/checkpoint_io.h"
 #include "data/dataset_io.h"
 #include "data/policy_io.h"
-#include "test_util.h"
+#include "data_test_util.h"
 
 namespace lfd {
 namespace {

@@ -20,7 +20,7 @@
 #include "data/envelope.h"
 #include "data/file_info.h"
 #include "data/policy_io.h"
-#include "test_util.h"
+#include "data_test_util.h"
 
 namespace lfd {
 namespace {

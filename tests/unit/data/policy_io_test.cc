@@ -9,7 +9,7 @@
 #include "data/envelope.h"
 #include "data/fb_convert.h"
 #include "schemas/policy_generated.h"
-#include "test_util.h"
+#include "data_test_util.h"
 
 namespace lfd {
 namespace {
@@ -117,7 +117,7 @@ struct Raw {
 };
 
 std::vector<uint8_t> build(const Raw& r) {
-  using namespace fbio;
+  using namespace internal;
   const PolicySnapshot& p = r.p;
   FlatBufferBuilder b;
   const auto algorithm = r.omit_algorithm ? 0 : b.CreateString(p.algorithm);
@@ -159,7 +159,7 @@ TEST(PolicyIoMalformed, BaselineIsValid) {
 }
 
 TEST(PolicyIoMalformed, AbsentOptionalFieldsTakeDefaults) {
-  using namespace fbio;
+  using namespace internal;
   FlatBufferBuilder b;
   const auto alg = b.CreateString("bc");
   const auto space = write_action_space(b, ActionSpace::box(2));

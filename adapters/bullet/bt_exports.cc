@@ -10,7 +10,7 @@
 #include "adapter_error.h"
 #include "adapter_options.h"
 #include "attached_env.h"
-#include "tasks.h"
+#include "bt_tasks.h"
 
 namespace lfd_bullet {
 

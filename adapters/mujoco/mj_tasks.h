@@ -1,7 +1,7 @@
 // The MuJoCo task suite, as lfd_adapter task entries (names and creators).
 // exports.cc joins these lists into the adapter's table.
-#ifndef LFD_ADAPTERS_MUJOCO_TASKS_H_
-#define LFD_ADAPTERS_MUJOCO_TASKS_H_
+#ifndef LFD_ADAPTERS_MUJOCO_MJ_TASKS_H_
+#define LFD_ADAPTERS_MUJOCO_MJ_TASKS_H_
 
 #include <vector>
 
@@ -16,4 +16,4 @@ std::vector<lfd_adapter::TaskEntry> goal_tasks();
 
 }  // namespace lfd_mujoco
 
-#endif  // LFD_ADAPTERS_MUJOCO_TASKS_H_
+#endif  // LFD_ADAPTERS_MUJOCO_MJ_TASKS_H_

@@ -1,4 +1,4 @@
-#include "rl/ppo.h"
+#include "rl/ppo_update.h"
 
 #include <gtest/gtest.h>
 

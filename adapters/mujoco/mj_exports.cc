@@ -14,7 +14,7 @@
 #include "file_env.h"
 #include "lfd/lfd_mujoco.h"
 #include "recorder.h"
-#include "tasks.h"
+#include "mj_tasks.h"
 
 namespace lfd_mujoco {
 namespace {
@@ -60,8 +60,8 @@ void need(const void* p, const char* name) {
 // Marks a recorder busy for the length of one call.
 class Use {
  public:
-  explicit Use(const void* h) : h_(h), r_(recorder_registry::acquire(h)) {}
-  ~Use() { recorder_registry::release(h_); }
+  explicit Use(const void* h) : h_(h), r_(internal::acquire(h)) {}
+  ~Use() { internal::release(h_); }
   Use(const Use&) = delete;
   Use& operator=(const Use&) = delete;
   Recorder* operator->() const { return r_; }
@@ -138,7 +138,7 @@ LFD_MUJOCO_API lfd_status lfd_mujoco_recorder_create(const struct mjModel_* mode
     opts.set_owner("mujoco recorder");
     auto rec = std::make_unique<Recorder>(model, data, mapping, opts, ds);
     opts.finish();
-    *out = static_cast<lfd_mujoco_recorder*>(recorder_registry::add(std::move(rec)));
+    *out = static_cast<lfd_mujoco_recorder*>(internal::add(std::move(rec)));
   });
 }
 
@@ -161,7 +161,7 @@ LFD_MUJOCO_API lfd_status lfd_mujoco_recorder_end(lfd_mujoco_recorder* rec,
 LFD_MUJOCO_API lfd_status lfd_mujoco_recorder_destroy(lfd_mujoco_recorder* rec) {
   return exported("lfd_mujoco_recorder_destroy", [&] {
     if (rec == nullptr) return;
-    recorder_registry::remove(rec);  // the returned owner destroys it here
+    internal::remove(rec);  // the returned owner destroys it here
   });
 }
 

@@ -1,6 +1,6 @@
 // A learner saved at step k and resumed gives the same policy, bit for bit,
 // as one that never stopped.
-#include "capi/test_util.h"
+#include "capi/capi_test_util.h"
 
 using lfd_test::point_reach_demos;
 using lfd_test::TempDir;

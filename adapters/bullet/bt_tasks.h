@@ -1,7 +1,7 @@
 // The task suite of liblfd_bullet and its factory. Each task's physics,
 // observation, reward and options are documented in docs/envs/bullet.md.
-#ifndef LFD_ADAPTERS_BULLET_TASKS_H_
-#define LFD_ADAPTERS_BULLET_TASKS_H_
+#ifndef LFD_ADAPTERS_BULLET_BT_TASKS_H_
+#define LFD_ADAPTERS_BULLET_BT_TASKS_H_
 
 #include <memory>
 #include <string>
@@ -28,4 +28,4 @@ std::unique_ptr<BtTask> make_task(const std::string& name, lfd_adapter::Options&
 
 }  // namespace lfd_bullet
 
-#endif  // LFD_ADAPTERS_BULLET_TASKS_H_
+#endif  // LFD_ADAPTERS_BULLET_BT_TASKS_H_

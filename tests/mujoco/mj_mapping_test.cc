@@ -1,4 +1,4 @@
-#include "mapping.h"
+#include "mj_mapping.h"
 
 #include <gtest/gtest.h>
 

@@ -17,8 +17,8 @@
 // coefficient (fixed, or linear from kl_coef to kl_coef_end over training)
 // and, in EMA mode, owns a reference that follows the policy as
 // ref <- (1 - tau) ref + tau pi after every update.
-#ifndef LFD_SDK_RL_PPO_H_
-#define LFD_SDK_RL_PPO_H_
+#ifndef LFD_SDK_RL_PPO_UPDATE_H_
+#define LFD_SDK_RL_PPO_UPDATE_H_
 
 #include <cstdint>
 #include <string>
@@ -129,4 +129,4 @@ class PpoUpdater {
 
 }  // namespace lfd::rl
 
-#endif  // LFD_SDK_RL_PPO_H_
+#endif  // LFD_SDK_RL_PPO_UPDATE_H_

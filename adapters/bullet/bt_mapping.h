@@ -3,8 +3,8 @@
 // reward, termination and success terms (grammar in docs/envs/bullet.md).
 // Parsing is separate from the world: references are checked against the
 // world by the attached env.
-#ifndef LFD_ADAPTERS_BULLET_MAPPING_H_
-#define LFD_ADAPTERS_BULLET_MAPPING_H_
+#ifndef LFD_ADAPTERS_BULLET_BT_MAPPING_H_
+#define LFD_ADAPTERS_BULLET_BT_MAPPING_H_
 
 #include <cstdint>
 #include <string>
@@ -92,4 +92,4 @@ Mapping parse_mapping(const std::string& text);
 
 }  // namespace lfd_bullet
 
-#endif  // LFD_ADAPTERS_BULLET_MAPPING_H_
+#endif  // LFD_ADAPTERS_BULLET_BT_MAPPING_H_

@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "capi/test_util.h"
+#include "capi/capi_test_util.h"
 
 namespace {
 

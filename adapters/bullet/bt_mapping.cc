@@ -1,4 +1,4 @@
-#include "mapping.h"
+#include "bt_mapping.h"
 
 #include <cerrno>
 #include <cmath>

@@ -1,7 +1,7 @@
 // One updating progress line on stderr for long commands (record, train,
 // eval), shown only when stderr is a terminal so pipes and CI stay quiet.
-#ifndef LFD_CLI_PROGRESS_H_
-#define LFD_CLI_PROGRESS_H_
+#ifndef LFD_SDK_CLI_PROGRESS_PRINTER_H_
+#define LFD_SDK_CLI_PROGRESS_PRINTER_H_
 
 #include <chrono>
 #include <cmath>
@@ -64,4 +64,4 @@ class ProgressPrinter {
 
 }  // namespace lfd::cli
 
-#endif  // LFD_CLI_PROGRESS_H_
+#endif  // LFD_SDK_CLI_PROGRESS_PRINTER_H_

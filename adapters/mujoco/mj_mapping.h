@@ -8,8 +8,8 @@
 // names and the valid ones); after that its runtime calls (observe, apply,
 // snapshot, reward, end_flags) read mjData directly, allocate nothing and
 // make no MuJoCo call that can raise mju_error.
-#ifndef LFD_ADAPTERS_MUJOCO_MAPPING_H_
-#define LFD_ADAPTERS_MUJOCO_MAPPING_H_
+#ifndef LFD_ADAPTERS_MUJOCO_MJ_MAPPING_H_
+#define LFD_ADAPTERS_MUJOCO_MJ_MAPPING_H_
 
 #include <mujoco/mujoco.h>
 
@@ -143,4 +143,4 @@ std::vector<std::string> closest_names(const std::string& name,
 
 }  // namespace lfd_mujoco
 
-#endif  // LFD_ADAPTERS_MUJOCO_MAPPING_H_
+#endif  // LFD_ADAPTERS_MUJOCO_MJ_MAPPING_H_

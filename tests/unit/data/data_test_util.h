@@ -1,6 +1,6 @@
 // Shared helpers of the sdk/data unit tests.
-#ifndef LFD_TESTS_UNIT_DATA_TEST_UTIL_H_
-#define LFD_TESTS_UNIT_DATA_TEST_UTIL_H_
+#ifndef LFD_TESTS_UNIT_DATA_DATA_TEST_UTIL_H_
+#define LFD_TESTS_UNIT_DATA_DATA_TEST_UTIL_H_
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -176,4 +176,4 @@ inline void expect_same_dataset(const Dataset& a, const Dataset& b) {
 }  // namespace test
 }  // namespace lfd
 
-#endif  // LFD_TESTS_UNIT_DATA_TEST_UTIL_H_
+#endif  // LFD_TESTS_UNIT_DATA_DATA_TEST_UTIL_H_

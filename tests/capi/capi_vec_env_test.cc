@@ -2,7 +2,7 @@
 #include <cmath>
 #include <vector>
 
-#include "capi/test_util.h"
+#include "capi/capi_test_util.h"
 
 namespace {
 

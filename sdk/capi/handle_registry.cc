@@ -1,4 +1,4 @@
-#include "capi/registry.h"
+#include "capi/handle_registry.h"
 
 #include <mutex>
 #include <new>

@@ -1,6 +1,6 @@
 // Helpers shared by the C API tests.
-#ifndef LFD_TESTS_CAPI_TEST_UTIL_H_
-#define LFD_TESTS_CAPI_TEST_UTIL_H_
+#ifndef LFD_TESTS_CAPI_CAPI_TEST_UTIL_H_
+#define LFD_TESTS_CAPI_CAPI_TEST_UTIL_H_
 
 #include <gtest/gtest.h>
 
@@ -90,4 +90,4 @@ inline std::vector<unsigned char> read_all(const std::string& path) {
 
 }  // namespace lfd_test
 
-#endif  // LFD_TESTS_CAPI_TEST_UTIL_H_
+#endif  // LFD_TESTS_CAPI_CAPI_TEST_UTIL_H_

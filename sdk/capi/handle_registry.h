@@ -2,8 +2,8 @@
 // generation, kind) triple, never a pointer. Lookups check all three and a
 // per-slot busy counter, so NULL, stale, wrong-kind and concurrently used
 // handles are refused instead of dereferenced.
-#ifndef LFD_SDK_CAPI_REGISTRY_H_
-#define LFD_SDK_CAPI_REGISTRY_H_
+#ifndef LFD_SDK_CAPI_HANDLE_REGISTRY_H_
+#define LFD_SDK_CAPI_HANDLE_REGISTRY_H_
 
 #include <atomic>
 #include <cstdint>
@@ -66,4 +66,4 @@ uint64_t live_handles();
 
 }  // namespace lfd::capi
 
-#endif  // LFD_SDK_CAPI_REGISTRY_H_
+#endif  // LFD_SDK_CAPI_HANDLE_REGISTRY_H_

@@ -1,4 +1,4 @@
-#include "progress.h"
+#include "progress_printer.h"
 
 #include <unistd.h>
 
