@@ -47,7 +47,10 @@ void gaussian_params(const GaussianSpec& s, const Matrix& out, const Vector* fre
          static_cast<long>(out.rows()), s.net_output_dim());
   const Eigen::Index a = s.act_dim, b = out.cols();
   p->mean = out.topRows(a);
-  if (s.state_dependent_std) {
+  if (s.state_dependent_std && s.tanh_log_std) {
+    const float half = 0.5f * (s.log_std_max - s.log_std_min);
+    p->log_std = (s.log_std_min + half * (out.bottomRows(a).array().tanh() + 1.0f)).matrix();
+  } else if (s.state_dependent_std) {
     p->log_std = out.bottomRows(a).cwiseMax(s.log_std_min).cwiseMin(s.log_std_max);
   } else {
     if (!free_log_std || free_log_std->size() != a)
@@ -71,8 +74,13 @@ void gaussian_backward(const GaussianSpec& s, const Matrix& out, const Vector* f
       grad_out->resize(2 * a, b);
       grad_out->topRows(a) = grad.mean;
       const auto raw = out.bottomRows(a).array();
-      grad_out->bottomRows(a) =
-          ((raw >= lo) && (raw <= hi)).select(grad.log_std.array(), 0.0f).matrix();
+      if (s.tanh_log_std) {
+        const float half = 0.5f * (hi - lo);
+        grad_out->bottomRows(a) = (grad.log_std.array() * half * (1.0f - raw.tanh().square())).matrix();
+      } else {
+        grad_out->bottomRows(a) =
+            ((raw >= lo) && (raw <= hi)).select(grad.log_std.array(), 0.0f).matrix();
+      }
     }
     if (grad_free_log_std) grad_free_log_std->resize(0);
     return;
@@ -215,6 +223,49 @@ void gaussian_sample(const GaussianParams& p, bool tanh_squash, Rng& rng, Matrix
 void gaussian_mode(const GaussianParams& p, bool tanh_squash, Matrix* actions) {
   check_params(p, "gaussian_mode");
   *actions = tanh_squash ? Matrix(p.mean.array().tanh().matrix()) : p.mean;
+}
+
+void gaussian_rsample(const GaussianParams& p, const Matrix& eps, bool tanh_squash,
+                      Matrix* actions, RowVector* log_prob) {
+  check_params(p, "gaussian_rsample");
+  check_same(eps, p.mean, "gaussian_rsample", "eps", "mean");
+  const Eigen::ArrayXXf u = p.mean.array() + p.log_std.array().exp() * eps.array();
+  RowVector lp = -(0.5f * eps.array().square() + p.log_std.array() + kHalfLog2Pi)
+                      .colwise()
+                      .sum()
+                      .matrix();
+  if (tanh_squash) {
+    // log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)), softplus(x) = max(x,0) + log1p(e^-|x|).
+    const Eigen::ArrayXXf m2u = -2.0f * u;
+    const Eigen::ArrayXXf softplus = m2u.max(0.0f) + (-m2u.abs()).exp().log1p();
+    lp -= (2.0f * (std::log(2.0f) - u - softplus)).colwise().sum().matrix();
+    *actions = u.tanh().matrix();
+  } else {
+    *actions = u.matrix();
+  }
+  *log_prob = std::move(lp);
+}
+
+void gaussian_rsample_backward(const GaussianParams& p, const Matrix& eps, bool tanh_squash,
+                               const Matrix& actions, const Matrix& dactions,
+                               const RowVector& dlog_prob, GaussianParams* grad) {
+  check_params(p, "gaussian_rsample_backward");
+  check_same(eps, p.mean, "gaussian_rsample_backward", "eps", "mean");
+  check_same(dactions, p.mean, "gaussian_rsample_backward", "dactions", "mean");
+  if (dlog_prob.size() != p.mean.cols())
+    fail(LFD_E_DIMENSION, "gaussian_rsample_backward: %ld upstream gradients for a batch of %ld",
+         static_cast<long>(dlog_prob.size()), static_cast<long>(p.mean.cols()));
+  // log p = sum[-eps^2/2 - log_std - log(2 pi)/2] - sum log(1 - tanh(u)^2), eps fixed:
+  // d log p / du = 2 tanh(u) (squashed), d u / d mean = 1, d u / d log_std = std * eps,
+  // and log p has a direct -1 per log_std.
+  Eigen::ArrayXXf du = dactions.array();
+  if (tanh_squash) {
+    const Eigen::ArrayXXf a = actions.array();
+    du = du * (1.0f - a.square()) + (2.0f * a).rowwise() * dlog_prob.array();
+  }
+  grad->mean = du.matrix();
+  grad->log_std = (du * p.log_std.array().exp() * eps.array()).matrix();
+  grad->log_std.array().rowwise() -= dlog_prob.array();
 }
 
 }  // namespace lfd::nn

@@ -28,6 +28,10 @@ struct GaussianSpec {
   bool tanh_squash = false;          // actions a = tanh(u)
   float log_std_min = -20.0f;        // clamp of log_std (both kinds)
   float log_std_max = 2.0f;
+  // State-dependent only: log_std = min + (max - min) (tanh(x) + 1) / 2 of
+  // the network's output x (smooth, gradient everywhere; SAC-style actors)
+  // instead of a hard clamp.
+  bool tanh_log_std = false;
   // Rows the network must output: act_dim, or 2 act_dim when state-dependent.
   uint32_t net_output_dim() const { return state_dependent_std ? 2 * act_dim : act_dim; }
 };
@@ -90,6 +94,18 @@ void gaussian_sample(const GaussianParams& p, bool tanh_squash, Rng& rng, Matrix
                      Matrix* pre_tanh = nullptr);
 // The deterministic action: mean, or tanh(mean).
 void gaussian_mode(const GaussianParams& p, bool tanh_squash, Matrix* actions);
+
+// Reparameterized samples for gradients through the action (SAC-style
+// actors): u = mean + std * eps for given noise eps (act_dim x B), actions =
+// tanh(u) (or u), and their log-density per sample, with the tanh correction
+// in the stable form log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)).
+void gaussian_rsample(const GaussianParams& p, const Matrix& eps, bool tanh_squash,
+                      Matrix* actions, RowVector* log_prob);
+// Given dL/dactions (act_dim x B) and dL/dlog_prob (1 x B) at the samples of
+// gaussian_rsample with the same p and eps, writes dL/dmean and dL/dlog_std.
+void gaussian_rsample_backward(const GaussianParams& p, const Matrix& eps, bool tanh_squash,
+                               const Matrix& actions, const Matrix& dactions,
+                               const RowVector& dlog_prob, GaussianParams* grad);
 
 }  // namespace lfd::nn
 

@@ -214,6 +214,11 @@ const Matrix& Mlp::forward(const Matrix& x) {
   return out_.back();
 }
 
+const Matrix& Mlp::forward_output() const {
+  if (!have_forward_) fail(LFD_E_STATE, "Mlp::forward_output before any forward");
+  return out_.back();
+}
+
 void Mlp::backward(const Matrix& grad_out, Matrix* grad_in) {
   if (!have_forward_) fail(LFD_E_STATE, "Mlp::backward: call forward first");
   if (grad_out.rows() != output_dim() || grad_out.cols() != batch_)

@@ -70,6 +70,8 @@ class Mlp {
   // buffers are reused while B stays the same. The reference stays valid until
   // the next forward. Throws LFD_E_DIMENSION for a wrong row count.
   const Matrix& forward(const Matrix& x);
+  // The output of the last forward (LFD_E_STATE before one).
+  const Matrix& forward_output() const;
   // Back-propagates grad_out (output_dim x B, the B of the last forward) and
   // ACCUMULATES parameter gradients into grads(). Writes dL/dx when grad_in is
   // not null. Throws LFD_E_STATE without a forward, LFD_E_DIMENSION on shape.

@@ -151,6 +151,63 @@ TEST(Gaussian, LogProbBackwardMatchesFiniteDifferences) {
   }
 }
 
+TEST(Gaussian, ReparameterizedSampleGradientsMatchFiniteDifferences) {
+  Rng rng(11);
+  GaussianParams p = random_params(3, 4, rng);
+  const Matrix eps = random_matrix(3, 4, rng, -1.5, 1.5);
+  const Matrix c = random_matrix(3, 4, rng, -1, 1);  // dL/da of a linear loss
+  RowVector d(4);
+  d << 0.5f, -1.0f, 0.25f, 2.0f;  // dL/dlogp
+  for (bool tanh : {false, true}) {
+    Matrix a;
+    RowVector lp;
+    gaussian_rsample(p, eps, tanh, &a, &lp);
+    // The log-density agrees with the closed form at the sampled actions.
+    const RowVector direct = gaussian_log_prob(p, a, tanh);
+    for (Eigen::Index j = 0; j < 4; ++j) EXPECT_NEAR(lp[j], direct[j], 2e-3) << j;
+    GaussianParams g;
+    gaussian_rsample_backward(p, eps, tanh, a, c, d, &g);
+    auto f = [&] {
+      Matrix a2;
+      RowVector lp2;
+      gaussian_rsample(p, eps, tanh, &a2, &lp2);
+      return static_cast<double>(a2.cwiseProduct(c).sum() + lp2.dot(d));
+    };
+    EXPECT_LT(fd_rel_error(p.mean.data(), p.mean.size(), f, g.mean.data()), kFdTol);
+    EXPECT_LT(fd_rel_error(p.log_std.data(), p.log_std.size(), f, g.log_std.data()), kFdTol);
+    EXPECT_GT(fd_rel_error_of_wrong(p.mean.data(), p.mean.size(), f, g.mean.data()), kFdTol);
+  }
+}
+
+TEST(Gaussian, TanhBoundedLogStdIsSmoothAndInRange) {
+  GaussianSpec s;
+  s.act_dim = 2;
+  s.state_dependent_std = true;
+  s.tanh_log_std = true;
+  s.log_std_min = -5;
+  s.log_std_max = 2;
+  Rng rng(2);
+  Matrix out = random_matrix(4, 3, rng, -3, 3);
+  out(2, 0) = 40;  // saturates at the top
+  GaussianParams p;
+  gaussian_params(s, out, nullptr, &p);
+  EXPECT_NEAR(p.log_std(0, 0), 2.0f, 1e-5);
+  EXPECT_GE(p.log_std.minCoeff(), -5.0f);
+  EXPECT_LE(p.log_std.maxCoeff(), 2.0f);
+  // d/dx of sum(log_std) through the tanh map.
+  GaussianParams up;
+  up.mean = Matrix::Zero(2, 3);
+  up.log_std = Matrix::Ones(2, 3);
+  Matrix g;
+  gaussian_backward(s, out, nullptr, up, &g, nullptr);
+  auto f = [&] {
+    GaussianParams q;
+    gaussian_params(s, out, nullptr, &q);
+    return static_cast<double>(q.log_std.sum());
+  };
+  EXPECT_LT(fd_rel_error(out.data(), out.size(), f, g.data()), kFdTol);
+}
+
 TEST(Gaussian, KlGradientsMatchFiniteDifferences) {
   Rng rng(6);
   GaussianParams p = random_params(3, 4, rng), q = random_params(3, 4, rng);
