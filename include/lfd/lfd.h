@@ -658,8 +658,14 @@ typedef struct lfd_record_options {
                              bounded; discrete: uniform choice); at 1 the
                              policy is never called and may be NULL even if
                              the env has no scripted expert */
+  /* ---- version 1.2: read only when struct_size covers it ---- */
+  uint64_t max_steps;     /* stop once the recorded episodes hold this many
+                             steps in all (0 = no limit): the episode that
+                             reaches it is cut there and ends with
+                             LFD_END_TRUNCATED, and recording ends even if
+                             fewer than `episodes` were kept */
 } lfd_record_options;
-#define LFD_RECORD_OPTIONS_INIT {sizeof(lfd_record_options), 10, 0, 0, 0, 0.0f, 0, 0.0f}
+#define LFD_RECORD_OPTIONS_INIT {sizeof(lfd_record_options), 10, 0, 0, 0, 0.0f, 0, 0.0f, 0}
 
 /** Rolls out `policy` (or, if NULL, the env's scripted expert) with noise,
  *  appending the episodes to `ds`. The dataset must match the env's spaces;

@@ -56,6 +56,8 @@ LFD_API lfd_status lfd_record(lfd_env* env, const lfd_policy* policy,
     o.max_attempts = options->max_attempts;
     if (options->struct_size >= offsetof(lfd_record_options, random_prob) + sizeof(float))
       o.random_prob = options->random_prob;
+    if (options->struct_size >= offsetof(lfd_record_options, max_steps) + sizeof(uint64_t))
+      o.max_steps = options->max_steps;
     ProgressReporter progress(cb, user, "record", o.episodes);
     record(*e->env, policy ? p->policy.get() : nullptr, o, *d, &progress);
   });

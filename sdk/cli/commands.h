@@ -74,6 +74,7 @@ struct GenerateOptions {
   std::string env;
   std::vector<std::string> levels;       // e.g. "expert", "expert+noise=0.3", "random"
   std::vector<uint32_t> episodes = {10};  // one count for all levels, or one per level
+  std::vector<uint64_t> transitions;      // instead of episodes: steps per level (one or per level)
   uint64_t seed = 0;
   bool only_successful = false;          // keep only successful episodes (every level)
   uint32_t max_attempts = 0;             // per level, with only_successful (0 = 100 x episodes)

@@ -254,6 +254,13 @@ int run_generate(const GenerateOptions& o) {
   for (uint32_t n : o.episodes) {
     if (n == 0) throw UsageError("--episodes has a count of 0; expected >= 1");
   }
+  if (!o.transitions.empty() && o.transitions.size() != 1 && o.transitions.size() != o.levels.size())
+    throw UsageError(format("--transitions has %zu counts for %zu levels; give one count or one "
+                            "per level",
+                            o.transitions.size(), o.levels.size()));
+  for (uint64_t n : o.transitions) {
+    if (n == 0) throw UsageError("--transitions has a count of 0; expected >= 1");
+  }
   std::vector<LevelSpec> specs;
   for (const std::string& text : o.levels) specs.push_back(parse_level(text));
   check_can_write(o.out, o.force);
@@ -287,6 +294,11 @@ int run_generate(const GenerateOptions& o) {
     const ResolvedLevel& l = levels[i];
     lfd_record_options options = LFD_RECORD_OPTIONS_INIT;
     options.episodes = o.episodes.size() == 1 ? o.episodes[0] : o.episodes[i];
+    if (!o.transitions.empty()) {
+      // Episodes until the level holds the steps asked for, the last one cut there.
+      options.max_steps = o.transitions.size() == 1 ? o.transitions[0] : o.transitions[i];
+      options.episodes = UINT32_MAX;
+    }
     options.seed = o.seed + static_cast<uint64_t>(i) * kLevelSeedStride;
     options.quality_level = static_cast<int32_t>(i);
     options.only_successful = o.only_successful ? 1 : 0;

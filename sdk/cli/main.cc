@@ -137,6 +137,11 @@ int run(int argc, char** argv) {
                    "episodes per level: one count for all, or one per level")
       ->delimiter(',')
       ->capture_default_str();
+  generate
+      ->add_option("--transitions", gen.transitions,
+                   "instead of --episodes: steps per level (one count for all, or one per level); "
+                   "whole episodes are recorded until the count, the last one cut there")
+      ->delimiter(',');
   generate->add_option("--seed", gen.seed, "seed of the first episode")->capture_default_str();
   generate->add_flag("--only-successful", gen.only_successful,
                      "keep only successful episodes in every level");

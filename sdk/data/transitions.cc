@@ -124,4 +124,42 @@ void Transitions::append(const Transitions& t) {
   }
 }
 
+LevelSampler::LevelSampler(const std::vector<int32_t>& level_of,
+                           const std::vector<int32_t>& levels) {
+  members_.resize(levels.size());
+  for (size_t i = 0; i < level_of.size(); ++i)
+    for (size_t r = 0; r < levels.size(); ++r)
+      if (level_of[i] == levels[r]) {
+        members_[r].push_back(static_cast<uint32_t>(i));
+        all_.push_back(static_cast<uint32_t>(i));
+        rank_of_all_.push_back(static_cast<uint32_t>(r));
+        break;
+      }
+  for (size_t r = 0; r < levels.size(); ++r)
+    if (members_[r].empty())
+      fail(LFD_E_STATE, "no transition has quality level %d", levels[r]);
+}
+
+void LevelSampler::sample_balanced(size_t per_level, Rng& rng, std::vector<uint32_t>* idx,
+                                   std::vector<uint32_t>* rank) const {
+  idx->clear();
+  rank->clear();
+  for (size_t r = 0; r < members_.size(); ++r)
+    for (size_t j = 0; j < per_level; ++j) {
+      idx->push_back(members_[r][rng.uniform_int(members_[r].size())]);
+      rank->push_back(static_cast<uint32_t>(r));
+    }
+}
+
+void LevelSampler::sample_pooled(size_t n, Rng& rng, std::vector<uint32_t>* idx,
+                                 std::vector<uint32_t>* rank) const {
+  idx->clear();
+  rank->clear();
+  for (size_t j = 0; j < n; ++j) {
+    const size_t k = rng.uniform_int(all_.size());
+    idx->push_back(all_[k]);
+    rank->push_back(rank_of_all_[k]);
+  }
+}
+
 }  // namespace lfd

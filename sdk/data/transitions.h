@@ -64,6 +64,31 @@ class EpochSampler {
   size_t pos_ = 0;
 };
 
+// Minibatches from ranked quality levels: the same number of transitions
+// from each level (with replacement), or uniformly from their pool.
+class LevelSampler {
+ public:
+  LevelSampler() = default;
+  // level_of: the quality level of each transition; levels: the levels to
+  // sample, in rank order (rank 0 first, usually the best). LFD_E_STATE
+  // naming a level without transitions.
+  LevelSampler(const std::vector<int32_t>& level_of, const std::vector<int32_t>& levels);
+  size_t num_levels() const { return members_.size(); }
+  size_t level_size(size_t rank) const { return members_[rank].size(); }
+  const std::vector<uint32_t>& members(size_t rank) const { return members_[rank]; }
+  // Appends per_level indices from each level in rank order to *idx and
+  // their ranks to *rank (both cleared first).
+  void sample_balanced(size_t per_level, Rng& rng, std::vector<uint32_t>* idx,
+                       std::vector<uint32_t>* rank) const;
+  // n indices uniformly over every sampled level's transitions.
+  void sample_pooled(size_t n, Rng& rng, std::vector<uint32_t>* idx,
+                     std::vector<uint32_t>* rank) const;
+
+ private:
+  std::vector<std::vector<uint32_t>> members_;
+  std::vector<uint32_t> all_, rank_of_all_;
+};
+
 }  // namespace lfd
 
 #endif  // LFD_SDK_DATA_TRANSITIONS_H_

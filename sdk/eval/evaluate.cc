@@ -115,16 +115,20 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
   if (!as.is_discrete() && as.bounded())
     for (uint32_t i = 0; i < as.dim; ++i) sigma[i] = opt.noise * 0.5f * (as.high[i] - as.low[i]);
 
-  const uint32_t max_attempts = opt.max_attempts ? opt.max_attempts : 100u * opt.episodes;
+  // 64-bit: 100 x a large episode count must not wrap.
+  const uint64_t max_attempts =
+      opt.max_attempts ? opt.max_attempts : 100ull * static_cast<uint64_t>(opt.episodes);
   const uint32_t limit = es.horizon ? es.horizon : kDefaultEvalStepLimit;
   std::vector<float> obs(es.obs_dim), prev(es.obs_dim), act(as.dim);
-  uint32_t kept = 0, attempt = 0;
-  if (progress) progress->set_total(opt.episodes);
-  while (kept < opt.episodes) {
+  uint32_t kept = 0;
+  uint64_t attempt = 0, steps_kept = 0;
+  // Progress counts episodes, or steps when a step budget ends the recording.
+  if (progress) progress->set_total(opt.max_steps ? opt.max_steps : opt.episodes);
+  while (kept < opt.episodes && (opt.max_steps == 0 || steps_kept < opt.max_steps)) {
     if (attempt >= max_attempts)
       fail(LFD_E_NOT_FOUND,
-           "only %u of %u requested successful episodes after %u attempts (noise %g)", kept,
-           opt.episodes, attempt, static_cast<double>(opt.noise));
+           "only %u of %u requested successful episodes after %llu attempts (noise %g)", kept,
+           opt.episodes, static_cast<unsigned long long>(attempt), static_cast<double>(opt.noise));
     const uint64_t episode_seed = opt.seed + attempt;
     ++attempt;
     uint64_t mix = episode_seed ^ 0x6C6664726563ull;  // noise stream differs from the env's
@@ -169,6 +173,10 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
         if (flags & LFD_END_SIM_FAILURE) break;  // not a normal transition: dropped
         ds.add_step(prev.data(), act.data(), r.reward);
         if (flags) break;
+        if (opt.max_steps && steps_kept + t >= opt.max_steps) {
+          flags = LFD_END_TRUNCATED;  // cut at the step budget
+          break;
+        }
       }
       if (t >= limit && !flags) flags = LFD_END_TRUNCATED;
       const bool keep = !(flags & LFD_END_SIM_FAILURE) &&
@@ -176,6 +184,7 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
       if (keep && ds.has_open_episode()) {
         ds.end_episode(obs.data(), flags);
         ++kept;
+        steps_kept += t;
       } else {
         ds.discard_episode();
       }
@@ -183,7 +192,12 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
       if (ds.has_open_episode()) ds.discard_episode();
       throw;
     }
-    if (progress) progress->report(kept, NAN, NAN, kept == opt.episodes);
+    if (progress) {
+      if (opt.max_steps)
+        progress->report(steps_kept, NAN, NAN, steps_kept >= opt.max_steps);
+      else
+        progress->report(kept, NAN, NAN, kept == opt.episodes);
+    }
   }
 }
 

@@ -35,6 +35,7 @@ struct RecordOptions {
   float noise = 0.0f;
   uint32_t max_attempts = 0;  // 0 = 100 * episodes
   float random_prob = 0.0f;   // epsilon: per step, a uniform random action instead
+  uint64_t max_steps = 0;     // stop at this many recorded steps in all (0 = none)
 };
 
 // Appends episodes of `policy` (nullptr: the env's expert) with action noise

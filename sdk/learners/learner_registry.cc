@@ -3,7 +3,10 @@
 #include "core/error.h"
 #include "learners/bc/bc.h"
 #include "learners/learner_registry.h"
+#include "learners/demodice/demodice.h"
+#include "learners/dwbc/dwbc.h"
 #include "learners/ppo/ppo.h"
+#include "learners/sprinql/sprinql.h"
 #include "learners/trpo/trpo.h"
 #include "learners/vins/vins.h"
 #include "learners/vins_rl/vins_rl.h"
@@ -24,6 +27,22 @@ const std::vector<LearnerInfo>& learner_registry() {
        [](const Config& c) { return std::unique_ptr<Learner>(new VinsLearner(c)); }},
       {"vins_rl", "VINS+RL: VINS, then stages of interaction refitting value and model (online)",
        [](const Config& c) { return std::unique_ptr<Learner>(new VinsRlLearner(c)); }},
+      {"sprinql", "SPRINQL: offline inverse soft-Q learning from demonstrations ranked by quality",
+       [](const Config& c) {
+         return std::unique_ptr<Learner>(new SoftQLearner(c, SoftQLearner::Variant::kSprinql));
+       }},
+      {"iqlearn", "IQ-Learn, offline: inverse soft-Q learning on the selected levels pooled",
+       [](const Config& c) {
+         return std::unique_ptr<Learner>(new SoftQLearner(c, SoftQLearner::Variant::kIqLearn));
+       }},
+      {"sqil", "SQIL, offline: soft Q-learning with reward 1 on demonstrations, 0 elsewhere",
+       [](const Config& c) {
+         return std::unique_ptr<Learner>(new SoftQLearner(c, SoftQLearner::Variant::kSqil));
+       }},
+      {"dwbc", "DWBC: behavior cloning weighted by a positive-unlabeled discriminator",
+       [](const Config& c) { return std::unique_ptr<Learner>(new DwbcLearner(c)); }},
+      {"demodice", "DemoDICE: offline imitation from expert and imperfect data by a convex dual",
+       [](const Config& c) { return std::unique_ptr<Learner>(new DemoDiceLearner(c)); }},
   };
   return registry;
 }

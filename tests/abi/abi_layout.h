@@ -29,7 +29,7 @@
   S(struct lfd_env_info, 168)    \
   S(lfd_env_callbacks, 136)      \
   S(lfd_progress, 56)            \
-  S(lfd_record_options, 40)      \
+  S(lfd_record_options, 48)      \
   S(lfd_train_report, 56)        \
   S(struct lfd_policy_info, 168) \
   S(lfd_eval_result, 40)         \
@@ -113,6 +113,7 @@
   F(lfd_record_options, noise, 24, float)                 \
   F(lfd_record_options, max_attempts, 28, uint32_t)       \
   F(lfd_record_options, random_prob, 32, float)           \
+  F(lfd_record_options, max_steps, 40, uint64_t)          \
   F(lfd_train_report, struct_size, 0, uint32_t)           \
   F(lfd_train_report, finished, 4, uint32_t)              \
   F(lfd_train_report, iteration, 8, uint64_t)             \

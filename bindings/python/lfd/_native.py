@@ -135,7 +135,7 @@ LOG_FN = ctypes.CFUNCTYPE(None, i32, ctypes.c_char_p, ctypes.c_void_p)
 class RecordOptionsStruct(_Sized):
     _fields_ = [("struct_size", u32), ("episodes", u32), ("seed", u64),
                 ("quality_level", i32), ("only_successful", u32), ("noise", ctypes.c_float),
-                ("max_attempts", u32), ("random_prob", ctypes.c_float)]
+                ("max_attempts", u32), ("random_prob", ctypes.c_float), ("max_steps", u64)]
 
 
 class TrainReportStruct(_Sized):
