@@ -11,13 +11,13 @@
 namespace lfd::cli {
 
 struct QuickstartOptions {
-  std::string env = "builtin:point_reach";
+  std::string env = "builtin:mountain_car?actions=continuous";
   uint64_t seed = 0;
-  uint32_t episodes = 50;       // demonstrations recorded per quality level
+  uint32_t episodes = 3;        // expert-level demonstrations; levels 1 and 2 get 5x and 10x
   uint32_t eval_episodes = 50;  // episodes for each evaluated row
-  float noise_good = 0.1f;      // level 0
-  float noise_bad = 1.0f;       // level 1
-  uint64_t steps = 0;           // BC gradient steps; 0 = learner default
+  float noise_good = 0.2f;      // level 0: the expert with this action noise
+  float eps1 = 0.85f, eps2 = 0.95f;  // levels 1, 2: uniform random actions with this probability
+  uint64_t steps = 0;           // gradient steps of each learner; 0 = the quickstart's own
   std::string out;              // directory to keep demos and policy, or ""
   bool force = false;
 };

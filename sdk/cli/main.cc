@@ -61,13 +61,15 @@ int run(int argc, char** argv) {
   QuickstartOptions qs;
   CLI::App* quickstart = app.add_subcommand(
       "quickstart",
-      "Record imperfect demonstrations of a built-in task at two quality levels, train "
-      "behavior cloning on them and compare the policy with its demonstrators (no files "
-      "needed)");
+      "Record demonstrations of a built-in task at three quality levels, train SPRINQL and "
+      "behavior cloning (all levels, the best level, weighted) on them and compare the "
+      "policies with the demonstrators (no files needed)");
   quickstart->add_option("--env", qs.env, kSpecHelp)->capture_default_str();
   quickstart->add_option("--seed", qs.seed, "seed of recording and evaluation")
       ->capture_default_str();
-  quickstart->add_option("--episodes", qs.episodes, "demonstrations per quality level")
+  quickstart
+      ->add_option("--episodes", qs.episodes,
+                   "expert-level demonstrations (levels 1 and 2 get 5x and 10x as many)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   quickstart
@@ -78,10 +80,17 @@ int run(int argc, char** argv) {
   quickstart->add_option("--noise", qs.noise_good, "expert noise of quality level 0")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  quickstart->add_option("--bad-noise", qs.noise_bad, "expert noise of quality level 1")
+  quickstart
+      ->add_option("--eps1", qs.eps1, "probability of a random action per step, quality level 1")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  quickstart->add_option("--steps", qs.steps, "BC gradient steps (0 = the learner's default)")
+      ->check(CLI::Range(0.0, 1.0));
+  quickstart
+      ->add_option("--eps2", qs.eps2, "probability of a random action per step, quality level 2")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  quickstart
+      ->add_option("--steps", qs.steps,
+                   "gradient steps of each learner (0 = 3000 for sprinql, bc's own default)")
       ->capture_default_str();
   quickstart->add_option("--out", qs.out,
                          "directory to save demos.lfdd and policy.lfdp in (default: save nothing)");

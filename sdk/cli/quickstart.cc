@@ -1,14 +1,19 @@
 // `lfd quickstart`: the whole story in one command and no files. Records
-// demonstrations of a built-in task at two quality levels with its scripted
-// expert, trains behavior cloning on the mix, and compares the learned
-// policy with its demonstrators.
+// demonstrations of a built-in task at three quality levels with its
+// scripted expert (the best with a little noise, the others mostly random
+// actions), trains SPRINQL and behavior cloning on all levels, on the best
+// level and weighted by SPRINQL's level weights (W-BC), and compares the
+// learned policies with the demonstrators.
 #include <sys/stat.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <string>
+#include <vector>
 
 #include "commands.h"
 #include "handles.h"
@@ -20,12 +25,13 @@ namespace lfd::cli {
 namespace {
 
 void record_level(lfd_env* env, lfd_dataset* ds, uint32_t episodes, uint64_t seed, int32_t level,
-                  float noise, const std::string& label) {
+                  float noise, float eps, const std::string& label) {
   lfd_record_options options = LFD_RECORD_OPTIONS_INIT;
   options.episodes = episodes;
   options.seed = seed;
   options.quality_level = level;
   options.noise = noise;
+  options.random_prob = eps;
   ProgressPrinter progress(label);
   check(lfd_record(env, nullptr, &options, ds, &ProgressPrinter::callback, &progress));
   progress.complete();
@@ -67,94 +73,116 @@ int run_quickstart(const QuickstartOptions& o) {
     check_can_write(demos_path, o.force);
     check_can_write(policy_path, o.force);
   }
-  std::printf("lfd quickstart: behavior cloning from imperfect demonstrations of %s\n", ei.name);
+  std::printf("lfd quickstart: learning from demonstrations of mixed quality on %s\n", ei.name);
   std::printf("  obs %u, action %s, horizon %u, seed %llu\n\n", ei.obs_dim,
               space_name(ei.action_kind, ei.act_dim, ei.n_actions).c_str(), ei.horizon,
               static_cast<unsigned long long>(o.seed));
   std::fflush(stdout);
 
-  // Demonstrations at two quality levels, on disjoint seed ranges.
+  // Demonstrations at three quality levels, on disjoint seed ranges: a few
+  // good ones and many worse ones.
   Dataset demos = make_dataset_for(env.get());
   check(lfd_dataset_set_metadata(demos.get(), "task", ei.name));
   check(lfd_dataset_set_metadata(demos.get(), "generator", "lfd quickstart"));
   check(lfd_dataset_set_metadata(demos.get(), "seed", std::to_string(o.seed).c_str()));
-  record_level(env.get(), demos.get(), o.episodes, o.seed, 0, o.noise_good, "record level 0");
-  record_level(env.get(), demos.get(), o.episodes, o.seed + 100000, 1, o.noise_bad,
-               "record level 1");
-  const lfd_level_info level0 = find_level(demos.get(), 0);
-  const lfd_level_info level1 = find_level(demos.get(), 1);
+  const uint32_t counts[3] = {o.episodes, 5 * o.episodes, 10 * o.episodes};
+  const float noise[3] = {o.noise_good, 0.0f, 0.0f}, eps[3] = {0.0f, o.eps1, o.eps2};
+  for (int32_t l = 0; l < 3; ++l)
+    record_level(env.get(), demos.get(), counts[l], o.seed + 100000ull * l, l, noise[l], eps[l],
+                 "record level " + std::to_string(l));
+  lfd_level_info levels[3];
+  for (int32_t l = 0; l < 3; ++l) levels[l] = find_level(demos.get(), l);
 
   // The noise-free expert on the evaluation seeds, as a ceiling.
   const uint64_t eval_seed = o.seed + 1000000;
   Dataset expert = make_dataset_for(env.get());
-  record_level(env.get(), expert.get(), o.eval_episodes, eval_seed, 0, 0.0f, "expert");
+  record_level(env.get(), expert.get(), o.eval_episodes, eval_seed, 0, 0.0f, 0.0f, "expert");
   const lfd_level_info expert_info = find_level(expert.get(), 0);
 
-  // Behavior cloning on both levels together, as a naive learner would, and
-  // W-BC: the same with the worse level down-weighted by its quality label.
   struct Trained {
     lfd_eval_result result = LFD_EVAL_RESULT_INIT;
     std::string steps;
+    Policy policy{nullptr};
   };
-  auto train_and_eval = [&](const std::string& label, const std::string& extra) {
-    std::vector<std::string> pairs = {"seed=" + std::to_string(o.seed), "batch_size=64"};
-    if (!extra.empty()) pairs.push_back(extra);
+  auto train_and_eval = [&](const std::string& label, const std::string& algo,
+                            const std::vector<std::string>& extra) {
+    std::vector<std::string> pairs = {"seed=" + std::to_string(o.seed)};
+    pairs.insert(pairs.end(), extra.begin(), extra.end());
     Config cfg = make_config(pairs);
     lfd_learner* raw_learner = nullptr;
-    check(lfd_learner_create("bc", cfg.get(), &raw_learner));
+    check(lfd_learner_create(algo.c_str(), cfg.get(), &raw_learner));
     Learner learner(raw_learner);
     check(lfd_learner_add_demonstrations(learner.get(), demos.get()));
-    check(lfd_learner_set_env(learner.get(), env.get()));
     {
       ProgressPrinter progress("train " + label);
-      check(lfd_learner_train(learner.get(), o.steps, &ProgressPrinter::callback, &progress));
+      check(lfd_learner_train(learner.get(), 0, &ProgressPrinter::callback, &progress));
     }
     lfd_policy* raw_policy = nullptr;
     check(lfd_learner_export_policy(learner.get(), &raw_policy));
-    Policy trained_policy(raw_policy);
     Trained t;
+    t.policy = Policy(raw_policy);
     {
       ProgressPrinter progress("eval " + label);
-      check(lfd_evaluate_with_progress(trained_policy.get(), env.get(), o.eval_episodes,
-                                       eval_seed, &t.result, &ProgressPrinter::callback,
-                                       &progress));
+      check(lfd_evaluate_with_progress(t.policy.get(), env.get(), o.eval_episodes, eval_seed,
+                                       &t.result, &ProgressPrinter::callback, &progress));
       progress.complete();
     }
-    t.steps = policy_metadata(trained_policy.get(), "train_steps").value_or("?");
-    return std::make_pair(t, std::move(trained_policy));
+    t.steps = policy_metadata(t.policy.get(), "train_steps").value_or("?");
+    return t;
   };
-  auto bc = train_and_eval("bc", "");
-  auto wbc = train_and_eval("w-bc", "level_weights=1,0.05");
-  const lfd_eval_result& result = bc.first.result;
-  Policy& policy = wbc.second;
+  const std::string bc_steps = o.steps ? "steps=" + std::to_string(o.steps) : "steps=20000";
+  // SPRINQL with small networks and budget, so the command stays quick.
+  Trained sprinql = train_and_eval(
+      "sprinql", "sprinql",
+      {"hidden=64,64", "batch_size=32", "cql_samples=4", "reward_hidden=64", "reward_steps=500",
+       "steps=" + std::to_string(o.steps ? o.steps : 3000)});
+  const std::string weights = policy_metadata(sprinql.policy.get(), "level_weights").value_or("");
+  // W-BC: SPRINQL's weight of each level over its transitions, so that every
+  // level counts by its weight, not by its size.
+  std::string per_transition;
+  {
+    const std::vector<std::string> w = split(weights, ',');
+    for (size_t l = 0; l < w.size() && l < 3; ++l)
+      per_transition += format("%s%.6g", l ? "," : "",
+                               std::strtod(w[l].c_str(), nullptr) * 1000.0 /
+                                   static_cast<double>(std::max<uint64_t>(1, levels[l].steps)));
+  }
+  Trained bc = train_and_eval("bc", "bc", {bc_steps});
+  Trained bc_e = train_and_eval("bc level 0", "bc", {bc_steps, "levels=0"});
+  Trained wbc = train_and_eval("w-bc", "bc", {bc_steps, "level_weights=" + per_transition});
 
-  Table table({"", "noise", "episodes", "success", "return (mean \u00b1 std)", "length"});
-  auto level_row = [&table](const std::string& name, float noise, const lfd_level_info& li) {
-    table.add_row({name, format("%.2f", noise), std::to_string(li.episodes),
-                   percent(li.success_rate), mean_std(li.mean_return, li.std_return),
-                   format("%.1f", li.mean_length)});
+  Table table({"", "demonstrator", "episodes", "success", "return (mean \u00b1 std)", "length"});
+  auto level_row = [&table](const std::string& name, const std::string& how,
+                            const lfd_level_info& li) {
+    table.add_row({name, how, std::to_string(li.episodes), percent(li.success_rate),
+                   mean_std(li.mean_return, li.std_return), format("%.1f", li.mean_length)});
   };
-  level_row("demonstrator level 0", o.noise_good, level0);
-  level_row("demonstrator level 1", o.noise_bad, level1);
-  level_row("scripted expert", 0.0f, expert_info);
-  table.add_row({"learned: bc", "-", std::to_string(result.episodes),
-                 percent(result.success_rate), mean_std(result.mean_return, result.std_return),
-                 format("%.1f", result.mean_length)});
-  const lfd_eval_result& wr = wbc.first.result;
-  table.add_row({"learned: w-bc", "-", std::to_string(wr.episodes), percent(wr.success_rate),
-                 mean_std(wr.mean_return, wr.std_return), format("%.1f", wr.mean_length)});
+  level_row("demonstrator level 0", format("expert, noise %.2f", o.noise_good), levels[0]);
+  level_row("demonstrator level 1", format("expert, %.0f%% random", 100 * o.eps1), levels[1]);
+  level_row("demonstrator level 2", format("expert, %.0f%% random", 100 * o.eps2), levels[2]);
+  level_row("scripted expert", "noise-free", expert_info);
+  auto learned_row = [&table](const std::string& name, const std::string& how, const Trained& t) {
+    const lfd_eval_result& r = t.result;
+    table.add_row({name, how, std::to_string(r.episodes), percent(r.success_rate),
+                   mean_std(r.mean_return, r.std_return), format("%.1f", r.mean_length)});
+  };
+  learned_row("learned: bc", "all levels alike", bc);
+  learned_row("learned: bc", "level 0 only", bc_e);
+  learned_row("learned: w-bc", "levels weighted", wbc);
+  learned_row("learned: sprinql", "ranked levels", sprinql);
   std::printf("%s\n", table.render("  ").c_str());
-  // Progress reports are sampled; the snapshot's metadata has the final count.
-  std::printf("  bc: %s gradient steps on all %llu demonstrations of both levels, weighted alike\n",
-              bc.first.steps.c_str(),
-              static_cast<unsigned long long>(level0.episodes + level1.episodes));
-  std::printf("  w-bc: %s gradient steps, level 1 weighted 0.05 (bc's level_weights=1,0.05)\n",
-              wbc.first.steps.c_str());
+  // Progress reports are sampled; the snapshots' metadata has the final counts.
+  std::printf("  sprinql: %s soft-Q steps after its reference reward; level weights %s\n",
+              sprinql.steps.c_str(), weights.c_str());
+  std::printf("  bc: %s, %s and %s gradient steps (early stopping on a validation split); w-bc "
+              "weighs each level by sprinql's weight\n",
+              bc.steps.c_str(), bc_e.steps.c_str(), wbc.steps.c_str());
   std::printf(
       "  demonstrator rows: the recorded dataset; expert and learned rows: %u evaluation "
       "episodes, seeds %llu..%llu\n",
       o.eval_episodes, static_cast<unsigned long long>(eval_seed),
       static_cast<unsigned long long>(eval_seed + o.eval_episodes - 1));
+  Policy& policy = sprinql.policy;
 
   if (o.out.empty()) {
     std::printf("\nSaved nothing (pass --out DIR to keep the demonstrations and the policy).\n");
@@ -162,7 +190,7 @@ int run_quickstart(const QuickstartOptions& o) {
     make_directory(o.out);
     check(lfd_dataset_save(demos.get(), demos_path.c_str()));
     check(lfd_policy_save(policy.get(), policy_path.c_str()));
-    std::printf("\nSaved %s (demonstrations) and %s (the w-bc policy).\n", demos_path.c_str(),
+    std::printf("\nSaved %s (demonstrations) and %s (the sprinql policy).\n", demos_path.c_str(),
                 policy_path.c_str());
     std::printf("Try: lfd info %s; lfd eval --policy %s --env %s\n", demos_path.c_str(),
                 policy_path.c_str(), ei.name);

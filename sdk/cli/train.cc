@@ -96,6 +96,11 @@ int run_train(const TrainOptions& o) {
     }
     std::printf("%s\n", last.c_str());
   }
+  // Learners of ranked data (sprinql) report what their reference reward made of the levels.
+  if (auto w = policy_metadata(policy.get(), "level_weights")) {
+    std::printf("level weights (reference reward, levels %s): %s\n",
+                policy_metadata(policy.get(), "levels").value_or("?").c_str(), w->c_str());
+  }
   std::printf("saved %s (%llu parameters)\n", o.out.c_str(),
               static_cast<unsigned long long>(pi.num_parameters));
   if (!o.checkpoint.empty()) std::printf("saved %s (checkpoint)\n", o.checkpoint.c_str());

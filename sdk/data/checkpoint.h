@@ -24,7 +24,7 @@ struct LearnerState {
   std::map<std::string, std::vector<float>> floats;     // Adam moments, ...
   std::map<std::string, std::vector<double>> doubles;   // normalizer stats, ...
   std::map<std::string, std::vector<uint64_t>> u64s;    // counters, RNG state
-  std::map<std::string, std::string> strings;
+  std::map<std::string, std::string> strings;  // "summary.*" entries are shown by lfd info
   std::vector<Dataset> datasets;                    // demonstrations held
 };
 

@@ -136,6 +136,11 @@ std::string describe_checkpoint(const LearnerState& s) {
   out += describe_networks(s.networks);
   out += strformat("  slots: %zu float, %zu double, %zu u64, %zu string\n", s.floats.size(),
                    s.doubles.size(), s.u64s.size(), s.strings.size());
+  // What a learner chose to show of its state: text entries "summary.*".
+  std::map<std::string, std::string> summary;
+  for (const auto& kv : s.strings)
+    if (kv.first.rfind("summary.", 0) == 0) summary[kv.first.substr(8)] = kv.second;
+  if (!summary.empty()) out += "  summary:\n" + describe_map(summary, "    ");
   for (size_t i = 0; i < s.datasets.size(); ++i) {
     const Dataset& ds = s.datasets[i];
     out += strformat("  dataset %zu: %zu episodes, %llu steps\n", i, ds.episodes().size(),

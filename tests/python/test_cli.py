@@ -43,8 +43,14 @@ class CliTest(CliTestCase):
     def test_quickstart_prints_the_table(self):
         proc = run("quickstart", timeout=60)
         self.assertOk(proc)
-        for row in ("demonstrator level 0", "demonstrator level 1", "learned: bc", "learned: w-bc"):
+        for row in ("demonstrator level 0", "demonstrator level 1", "demonstrator level 2",
+                    "learned: bc", "level 0 only", "learned: w-bc", "learned: sprinql"):
             self.assertIn(row, proc.stdout)
+        # SPRINQL reaches the flag from these demonstrations; BC on all of them does not.
+        line = {key: next(l for l in proc.stdout.splitlines() if key in l)
+                for key in ("learned: sprinql", "all levels alike")}
+        self.assertIn("100.0%", line["learned: sprinql"])
+        self.assertIn(" 0.0%", line["all levels alike"])
         self.assertIn("success", proc.stdout)
         self.assertIn("\u00b1", proc.stdout)
         self.assertIn("Saved nothing", proc.stdout)
@@ -52,12 +58,12 @@ class CliTest(CliTestCase):
 
     def test_quickstart_out_dir(self):
         out = self.path("qs")
-        proc = run("quickstart", "--episodes", "5", "--eval-episodes", "5", "--steps", "200",
+        proc = run("quickstart", "--episodes", "2", "--eval-episodes", "5", "--steps", "200",
                    "--out", out)
         self.assertOk(proc)
         self.assertTrue(os.path.exists(os.path.join(out, "demos.lfdd")))
         self.assertTrue(os.path.exists(os.path.join(out, "policy.lfdp")))
-        again = run("quickstart", "--episodes", "5", "--eval-episodes", "5", "--steps", "200",
+        again = run("quickstart", "--episodes", "2", "--eval-episodes", "5", "--steps", "200",
                     "--out", out)
         self.assertEqual(again.returncode, 1)
         self.assertIn("--force", again.stderr)

@@ -542,7 +542,13 @@ void SoftQLearner::describe_state(StateArchive& ar) {
   if (uses_reward()) {
     reward_.describe(ar, "reward_");
     ar.item("reward_ready", reward_ready_);
-    if (ar.loading() && reward_ready_) finish_reward();
+    if (reward_ready_) {
+      // Shown by `lfd info` on the checkpoint; recomputed from the reward when loading.
+      std::string means = join(reward_means_), weights = join(ReferenceReward::normalized(reward_means_));
+      ar.item("summary.level_reward_means", means);
+      ar.item("summary.level_weights", weights);
+      if (ar.loading()) finish_reward();
+    }
   }
   ar.network("actor", actor_.net());
   ar.adam("actor_adam", actor_adam_);
