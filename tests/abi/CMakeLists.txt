@@ -63,13 +63,21 @@ lfd_abi_test(abi.exports ${LFD_PYTHON3} ${LFD_ABI_DIR}/check_exports.py
   --header ${CMAKE_SOURCE_DIR}/include/lfd/lfd.h --objects ${CMAKE_BINARY_DIR}/CMakeFiles
   --build-type "$<CONFIG>")
 
-# ---- abidiff against the committed baseline.
+# ---- abidiff against the released baselines (1.0, 1.1) and the current one:
+# additions only (new functions, members appended to versioned structs).
 if(LFD_ABIDIFF)
   lfd_abi_test(abi.abidiff ${LFD_PYTHON3} ${LFD_ABI_DIR}/check_abidiff.py
+    --baseline ${LFD_ABI_DIR}/liblfd-1.0.abi --baseline ${LFD_ABI_DIR}/liblfd-1.1.abi
     --baseline ${LFD_ABI_DIR}/liblfd.abi --lib $<TARGET_FILE:lfd> --abidiff ${LFD_ABIDIFF})
 else()
-  message(WARNING "abidiff not found (Debian: abigail-tools); abi.abidiff is not registered")
+  # A missing tool fails the test rather than skipping it.
+  add_test(NAME abi.abidiff COMMAND sh -c "echo 'abidiff not found: apt-get install abigail-tools' >&2; exit 1")
 endif()
+
+lfd_abi_test(abi.abidiff_verdict ${LFD_PYTHON3} ${LFD_ABI_DIR}/check_abidiff_test.py)
+
+# ---- Everything that lists the calls matches lfd.h (scripts/gen_api.py).
+lfd_abi_test(abi.api_generated ${LFD_PYTHON3} ${CMAKE_SOURCE_DIR}/scripts/gen_api.py --check)
 
 # ---- The sample hosts (samples/*.c, built by samples/CMakeLists.txt): record
 # demonstrations and train in one process, then load the policy in another that only

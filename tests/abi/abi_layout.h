@@ -12,14 +12,14 @@
 
 #include "lfd/lfd.h"
 
-/* Size in bytes of the version-1 function table, and its last slot: once version 1 is
-   released they never change, even when later versions append slots. */
-#define LFD_ABI_V1_TABLE_SIZE 528
-#define LFD_ABI_V1_LAST_SLOT policy_metadata_key
-#define LFD_ABI_V2_TABLE_SIZE 592
-#define LFD_ABI_V2_LAST_SLOT set_error
-#define LFD_ABI_V3_TABLE_SIZE 648
-#define LFD_ABI_V3_LAST_SLOT dataset_env_spec
+/* The function table's slots and each version's size: generated from lfd.h
+   (scripts/gen_api.py). The sizes of released versions never change; the
+   ABI tests and abidiff against the release baselines check that. */
+#include "abi_slots_generated.h"
+
+/* The released tables' sizes, frozen by hand: the generated sizes must equal them. */
+#define LFD_ABI_FROZEN_V1_TABLE_SIZE 528 /* lfd 1.0 */
+#define LFD_ABI_FROZEN_V2_TABLE_SIZE 592 /* lfd 1.1 */
 
 /* S(type, size) */
 #define LFD_ABI_STRUCT_SIZES(S)  \
@@ -140,90 +140,6 @@
   F(lfd_eval_result, mean_length, 32, double)             \
   F(lfd_api, struct_size, 0, uint32_t)                    \
   F(lfd_api, abi_version, 4, uint32_t)
-
-/* T(member, exported function, offset): every slot of the function table, in order:
-   version 1 through policy_metadata_key, then version 2. A new version only appends. */
-#define LFD_ABI_API_SLOTS(T)                                            \
-  T(version, lfd_version, 8)                                         \
-  T(abi_version_fn, lfd_abi_version, 16)                             \
-  T(status_name, lfd_status_name, 24)                                \
-  T(last_error, lfd_last_error, 32)                                  \
-  T(set_log_callback, lfd_set_log_callback, 40)                      \
-  T(config_create, lfd_config_create, 48)                            \
-  T(config_set, lfd_config_set, 56)                                  \
-  T(config_get, lfd_config_get, 64)                                  \
-  T(config_parse, lfd_config_parse, 72)                              \
-  T(config_destroy, lfd_config_destroy, 80)                          \
-  T(dataset_create, lfd_dataset_create, 88)                          \
-  T(dataset_create_discrete, lfd_dataset_create_discrete, 96)        \
-  T(dataset_set_field, lfd_dataset_set_field, 104)                   \
-  T(dataset_set_metadata, lfd_dataset_set_metadata, 112)             \
-  T(dataset_get_metadata, lfd_dataset_get_metadata, 120)             \
-  T(dataset_begin_episode, lfd_dataset_begin_episode, 128)           \
-  T(dataset_add_step, lfd_dataset_add_step, 136)                     \
-  T(dataset_end_episode, lfd_dataset_end_episode, 144)               \
-  T(dataset_discard_episode, lfd_dataset_discard_episode, 152)       \
-  T(dataset_append, lfd_dataset_append, 160)                         \
-  T(dataset_save, lfd_dataset_save, 168)                             \
-  T(dataset_load, lfd_dataset_load, 176)                             \
-  T(dataset_load_memory, lfd_dataset_load_memory, 184)               \
-  T(dataset_info, lfd_dataset_info, 192)                             \
-  T(dataset_level_info, lfd_dataset_level_info, 200)                 \
-  T(dataset_episode_info, lfd_dataset_episode_info, 208)             \
-  T(dataset_episode_data, lfd_dataset_episode_data, 216)             \
-  T(dataset_destroy, lfd_dataset_destroy, 224)                       \
-  T(env_create, lfd_env_create, 232)                                 \
-  T(env_create_callbacks, lfd_env_create_callbacks, 240)             \
-  T(env_reset, lfd_env_reset, 248)                                   \
-  T(env_step, lfd_env_step, 256)                                     \
-  T(env_info, lfd_env_info, 264)                                     \
-  T(env_action_bounds, lfd_env_action_bounds, 272)                   \
-  T(env_field, lfd_env_field, 280)                                   \
-  T(env_expert_act, lfd_env_expert_act, 288)                         \
-  T(env_get_state, lfd_env_get_state, 296)                           \
-  T(env_set_state, lfd_env_set_state, 304)                           \
-  T(env_destroy, lfd_env_destroy, 312)                               \
-  T(record, lfd_record, 320)                                         \
-  T(learner_create, lfd_learner_create, 328)                         \
-  T(learner_list, lfd_learner_list, 336)                             \
-  T(learner_add_demonstrations, lfd_learner_add_demonstrations, 344) \
-  T(learner_set_env, lfd_learner_set_env, 352)                       \
-  T(learner_train, lfd_learner_train, 360)                           \
-  T(learner_iterate, lfd_learner_iterate, 368)                       \
-  T(learner_export_policy, lfd_learner_export_policy, 376)           \
-  T(learner_save_checkpoint, lfd_learner_save_checkpoint, 384)       \
-  T(learner_load_checkpoint, lfd_learner_load_checkpoint, 392)       \
-  T(learner_destroy, lfd_learner_destroy, 400)                       \
-  T(policy_load, lfd_policy_load, 408)                               \
-  T(policy_load_memory, lfd_policy_load_memory, 416)                 \
-  T(policy_save, lfd_policy_save, 424)                               \
-  T(policy_save_memory, lfd_policy_save_memory, 432)                 \
-  T(policy_act, lfd_policy_act, 440)                                 \
-  T(policy_act_batch, lfd_policy_act_batch, 448)                     \
-  T(policy_info, lfd_policy_info, 456)                               \
-  T(policy_get_metadata, lfd_policy_get_metadata, 464)               \
-  T(policy_destroy, lfd_policy_destroy, 472)                         \
-  T(evaluate, lfd_evaluate, 480)                                     \
-  T(evaluate_with_progress, lfd_evaluate_with_progress, 488)         \
-  T(dataset_field, lfd_dataset_field, 496)                           \
-  T(dataset_metadata_key, lfd_dataset_metadata_key, 504)             \
-  T(env_list, lfd_env_list, 512)                                     \
-  T(policy_metadata_key, lfd_policy_metadata_key, 520)               \
-  T(config_key, lfd_config_key, 528)                                 \
-  T(env_describe, lfd_env_describe, 536)                             \
-  T(vec_env_create, lfd_vec_env_create, 544)                         \
-  T(vec_env_reset, lfd_vec_env_reset, 552)                           \
-  T(vec_env_step, lfd_vec_env_step, 560)                             \
-  T(vec_env_info, lfd_vec_env_info, 568)                             \
-  T(vec_env_destroy, lfd_vec_env_destroy, 576)                       \
-  T(set_error, lfd_set_error, 584)                                   \
-  T(dataset_create_for_env, lfd_dataset_create_for_env, 592)         \
-  T(dataset_set_action_bounds, lfd_dataset_set_action_bounds, 600)   \
-  T(dataset_action_bounds, lfd_dataset_action_bounds, 608)           \
-  T(dataset_set_observation_bounds, lfd_dataset_set_observation_bounds, 616) \
-  T(dataset_observation_bounds, lfd_dataset_observation_bounds, 624) \
-  T(dataset_set_env_spec, lfd_dataset_set_env_spec, 632)             \
-  T(dataset_env_spec, lfd_dataset_env_spec, 640)
 
 /* M(macro, value): macro values are part of the ABI (they are compiled into hosts). */
 #define LFD_ABI_MACROS(M)                                                       \

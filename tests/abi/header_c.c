@@ -38,6 +38,8 @@ static void compile_time_checks(void) {
   LFD_CHECK(offsetof(lfd_api, member) == (offset), "offsetof(lfd_api, " #member ") == " #offset);
   LFD_ABI_API_SLOTS(LFD_SLOT)
   /* The last version-1 slot ends the version-1 table. */
+  LFD_CHECK(LFD_ABI_V1_TABLE_SIZE == LFD_ABI_FROZEN_V1_TABLE_SIZE, "version 1 never changes");
+  LFD_CHECK(LFD_ABI_V2_TABLE_SIZE == LFD_ABI_FROZEN_V2_TABLE_SIZE, "version 2 never changes");
   LFD_CHECK(
       offsetof(lfd_api, LFD_ABI_V1_LAST_SLOT) + sizeof(void (*)(void)) == LFD_ABI_V1_TABLE_SIZE,
       "version-1 table size");

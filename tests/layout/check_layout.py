@@ -90,7 +90,7 @@ def check_includes(rel, text, errors):
             continue  # the public headers: anyone
         if rel.startswith("tests/") and inc.startswith("unit/"):
             continue  # shared test helpers
-        if "_generated.h" in inc and area != "data":
+        if inc.startswith("schemas/") and area != "data":
             errors.append("%s: includes %s; the FlatBuffers headers are sdk/data's alone"
                           % (rel, inc))
             continue
