@@ -22,21 +22,9 @@ PY=/usr/bin/python3
 log() { echo "run_nn_bench: $*" >&2; }
 
 # ---- PyTorch and OpenBLAS.
-if ! "$PY" -c "import torch" 2>/dev/null; then
-  log "python3-torch is missing: apt-get install -y python3-torch libopenblas0-pthread"
-  exit 1
-fi
-ARCH=x86_64-linux-gnu
-OPENBLAS_DIR=/usr/lib/$ARCH/openblas-pthread
-for lib in libblas.so.3 liblapack.so.3; do
-  want="$OPENBLAS_DIR/$lib"
-  [ -e "$want" ] || { log "$want is missing: apt-get install -y libopenblas0-pthread"; exit 1; }
-  cur="$(update-alternatives --query "$lib-$ARCH" 2>/dev/null | sed -n 's/^Value: //p')"
-  if [ "$cur" != "$want" ]; then
-    log "selecting OpenBLAS for $lib (was: ${cur:-none})"
-    update-alternatives --set "$lib-$ARCH" "$want" >&2
-  fi
-done
+# shellcheck source=bench/torch_env.sh
+source "$ROOT/bench/torch_env.sh"
+torch_env_check "$PY" log || exit 1
 
 # ---- Build (only the benchmark and what it links).
 log "building in $BUILD (Release, LFD_NATIVE=$NATIVE)"
