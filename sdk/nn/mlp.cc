@@ -42,7 +42,7 @@ Matrix orthogonal(uint32_t out, uint32_t in, Rng& rng) {
 // storing zhat and 1/std when the caches are given.
 template <typename Z>
 void layer_norm_forward(Z& z, const Eigen::Map<const Vector>& gain,
-                        const Eigen::Map<const Vector>& beta, Matrix* zhat, RowVector* rstd) {
+                        const Eigen::Map<const Vector>& beta, float* zhat, RowVector* rstd) {
   const float inv_n = 1.0f / static_cast<float>(z.rows());
   for (Eigen::Index j = 0; j < z.cols(); ++j) {
     auto c = z.col(j);
@@ -50,7 +50,7 @@ void layer_norm_forward(Z& z, const Eigen::Map<const Vector>& gain,
     c.array() -= mu;
     const float r = 1.0f / std::sqrt(c.squaredNorm() * inv_n + kLnEps);
     c *= r;
-    if (zhat) zhat->col(j) = c;
+    if (zhat) Eigen::Map<Vector>(zhat + j * z.rows(), z.rows()) = c;
     if (rstd) (*rstd)(j) = r;
     c = c.cwiseProduct(gain) + beta;
   }
@@ -167,20 +167,21 @@ NetworkData Mlp::to_data(const std::string& name) const {
 
 void Mlp::ensure_batch(Eigen::Index batch) {
   if (batch == batch_) return;
-  const size_t n = layers_.size();
-  out_.resize(n);
+  const size_t n = layers_.size(), b = static_cast<size_t>(batch);
+  out_.resize(n - 1);
   zhat_.resize(n);
   rstd_.resize(n);
   for (size_t k = 0; k < n; ++k) {
-    out_[k].resize(layers_[k].out, batch);
+    if (k + 1 < n) out_[k].reserve(layers_[k].out * b);
     if (layers_[k].layer_norm) {
-      zhat_[k].resize(layers_[k].out, batch);
+      zhat_[k].reserve(layers_[k].out * b);
       rstd_[k].resize(batch);
     }
   }
-  x0_.resize(input_dim(), batch);
-  dz_.resize(max_width_, batch);
-  dx_.resize(max_width_, batch);
+  y_.resize(layers_.back().out, batch);
+  x0_.reserve(input_dim() * b);
+  dz_.reserve(max_width_ * b);
+  dx_.reserve(max_width_ * b);
   batch_ = batch;
 }
 
@@ -191,32 +192,33 @@ const Matrix& Mlp::forward(const Matrix& x) {
          "and at least 1 column", static_cast<long>(x.rows()), static_cast<long>(x.cols()),
          input_dim());
   ensure_batch(x.cols());
-  x0_ = x;
   const internal::Kernels& kern = internal::kernels();
   const Eigen::Index bsz = x.cols();
-  const Matrix* in = &x0_;
+  std::copy(x.data(), x.data() + x.size(), x0_.buf.data());
+  const float* in = x0_.buf.data();
   for (size_t k = 0; k < layers_.size(); ++k) {
     const Layer& l = layers_[k];
-    Matrix& a = out_[k];
-    kern.gemm_nn(l.out, bsz, l.in, params_.data() + l.w, in->data(), a.data());
+    float* a = out_data(k);
+    kern.gemm_nn(l.out, bsz, l.in, params_.data() + l.w, in, a);
     if (l.layer_norm) {
-      kern.bias_act(l.out, bsz, params_.data() + l.b, Activation::kIdentity, a.data());
+      kern.bias_act(l.out, bsz, params_.data() + l.b, Activation::kIdentity, a);
       const Eigen::Map<const Vector> g(params_.data() + l.gain, l.out);
       const Eigen::Map<const Vector> be(params_.data() + l.beta, l.out);
-      layer_norm_forward(a, g, be, &zhat_[k], &rstd_[k]);
-      activation_forward(l.activation, a);
+      Eigen::Map<Matrix> am(a, l.out, bsz);
+      layer_norm_forward(am, g, be, zhat_[k].buf.data(), &rstd_[k]);
+      activation_forward(l.activation, a, static_cast<size_t>(l.out) * bsz);
     } else {
-      kern.bias_act(l.out, bsz, params_.data() + l.b, l.activation, a.data());
+      kern.bias_act(l.out, bsz, params_.data() + l.b, l.activation, a);
     }
-    in = &a;
+    in = a;
   }
   have_forward_ = true;
-  return out_.back();
+  return y_;
 }
 
 const Matrix& Mlp::forward_output() const {
   if (!have_forward_) fail(LFD_E_STATE, "Mlp::forward_output before any forward");
-  return out_.back();
+  return y_;
 }
 
 void Mlp::backward(const Matrix& grad_out, Matrix* grad_in) {
@@ -228,17 +230,17 @@ void Mlp::backward(const Matrix& grad_out, Matrix* grad_in) {
   const internal::Kernels& kern = internal::kernels();
   const Eigen::Index bsz = batch_;
   // g: gradient w.r.t. the current layer's output, in dx_ (ping) or dz_ (pong).
-  float* gbuf = dx_.data();
-  float* zbuf = dz_.data();
+  float* gbuf = dx_.buf.data();
+  float* zbuf = dz_.buf.data();
   Eigen::Map<Matrix>(gbuf, output_dim(), bsz) = grad_out;
   for (size_t kk = layers_.size(); kk-- > 0;) {
     const Layer& l = layers_[kk];
     Eigen::Map<Matrix> g(gbuf, l.out, bsz);
-    kern.act_backward(l.out, bsz, out_[kk].data(), l.activation, gbuf);
+    kern.act_backward(l.out, bsz, out_data(kk), l.activation, gbuf);
     float* dzp = gbuf;
     if (l.layer_norm) {
       Eigen::Map<Matrix> dz(zbuf, l.out, bsz);
-      const Matrix& zh = zhat_[kk];
+      const Eigen::Map<const Matrix> zh(zhat_[kk].buf.data(), l.out, bsz);
       const Eigen::Map<const Vector> gain(params_.data() + l.gain, l.out);
       Eigen::Map<Vector>(grads_.data() + l.gain, l.out) += g.cwiseProduct(zh).rowwise().sum();
       Eigen::Map<Vector>(grads_.data() + l.beta, l.out) += g.rowwise().sum();
@@ -252,15 +254,15 @@ void Mlp::backward(const Matrix& grad_out, Matrix* grad_in) {
       }
       dzp = zbuf;
     }
-    const Matrix& x = kk == 0 ? x0_ : out_[kk - 1];
-    kern.gemm_nt_acc(l.out, l.in, bsz, dzp, x.data(), grads_.data() + l.w);
+    const float* x = kk == 0 ? x0_.buf.data() : out_data(kk - 1);
+    kern.gemm_nt_acc(l.out, l.in, bsz, dzp, x, grads_.data() + l.w);
     kern.row_sum_acc(l.out, bsz, dzp, grads_.data() + l.b);
     if (kk > 0) {
       // The previous layer's gradient goes to whichever buffer dz does not use.
-      float* next = (dzp == dx_.data()) ? dz_.data() : dx_.data();
+      float* next = (dzp == dx_.buf.data()) ? dz_.buf.data() : dx_.buf.data();
       kern.gemm_tn(l.in, bsz, l.out, params_.data() + l.w, dzp, next);
       gbuf = next;
-      zbuf = (next == dx_.data()) ? dz_.data() : dx_.data();
+      zbuf = (next == dx_.buf.data()) ? dz_.buf.data() : dx_.buf.data();
     } else if (grad_in) {
       grad_in->resize(l.in, bsz);
       kern.gemm_tn(l.in, bsz, l.out, params_.data() + l.w, dzp, grad_in->data());
@@ -290,29 +292,35 @@ void Mlp::infer(const float* x, float* y, float* scratch) const {
   }
 }
 
-void Mlp::infer_batch(const Matrix& x, Matrix& y) const {
+void Mlp::infer_batch(const Matrix& x, Matrix& y, InferWorkspace* ws) const {
   if (layers_.empty()) fail(LFD_E_STATE, "Mlp::infer_batch: the network has no layers");
   if (x.rows() != input_dim())
     fail(LFD_E_DIMENSION, "Mlp::infer_batch: input has %ld rows, expected %u",
          static_cast<long>(x.rows()), input_dim());
   const internal::Kernels& kern = internal::kernels();
-  Matrix cur = x, next;
+  InferWorkspace local;
+  if (ws == nullptr) ws = &local;
+  const Eigen::Index bsz = x.cols();
+  const size_t need = static_cast<size_t>(max_width_) * static_cast<size_t>(bsz);
+  float* bufs[2] = {ws->ping.reserve(need), ws->pong.reserve(need)};
+  y.resize(layers_.back().out, bsz);
+  const float* in = x.data();
   for (size_t k = 0; k < layers_.size(); ++k) {
     const Layer& l = layers_[k];
-    next.resize(l.out, x.cols());
-    kern.gemm_nn(l.out, x.cols(), l.in, params_.data() + l.w, cur.data(), next.data());
+    float* next = (k + 1 == layers_.size()) ? y.data() : bufs[k & 1];
+    kern.gemm_nn(l.out, bsz, l.in, params_.data() + l.w, in, next);
     if (l.layer_norm) {
-      kern.bias_act(l.out, x.cols(), params_.data() + l.b, Activation::kIdentity, next.data());
-      layer_norm_forward(next, Eigen::Map<const Vector>(params_.data() + l.gain, l.out),
+      kern.bias_act(l.out, bsz, params_.data() + l.b, Activation::kIdentity, next);
+      Eigen::Map<Matrix> nm(next, l.out, bsz);
+      layer_norm_forward(nm, Eigen::Map<const Vector>(params_.data() + l.gain, l.out),
                          Eigen::Map<const Vector>(params_.data() + l.beta, l.out), nullptr,
                          nullptr);
-      activation_forward(l.activation, next);
+      activation_forward(l.activation, next, static_cast<size_t>(l.out) * bsz);
     } else {
-      kern.bias_act(l.out, x.cols(), params_.data() + l.b, l.activation, next.data());
+      kern.bias_act(l.out, bsz, params_.data() + l.b, l.activation, next);
     }
-    cur.swap(next);
+    in = next;
   }
-  y = std::move(cur);
 }
 
 }  // namespace lfd::nn

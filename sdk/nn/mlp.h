@@ -91,8 +91,26 @@ class Mlp {
   // y output_dim floats, scratch scratch_size() floats. No checks (hot path).
   size_t scratch_size() const { return 2 * static_cast<size_t>(max_width_); }
   void infer(const float* x, float* y, float* scratch) const;
+  // Grow-only storage: a pass on fewer columns than an earlier one reuses the
+  // memory. Learners alternate batch sizes on one network (a critic step on
+  // tens of thousands of columns, an actor step on hundreds); reallocating
+  // buffers past glibc's mmap threshold would page-fault them in afresh on
+  // every call.
+  struct Scratch {
+    std::vector<float> buf;
+    float* reserve(size_t n) {
+      if (buf.size() < n) buf.resize(n);
+      return buf.data();
+    }
+  };
+  // The hidden activations of infer_batch, owned by the caller so that
+  // repeated batches reuse them (one workspace per thread).
+  struct InferWorkspace {
+    Scratch ping, pong;
+  };
   // Many samples (x: input_dim x B); y is resized. Throws LFD_E_DIMENSION.
-  void infer_batch(const Matrix& x, Matrix& y) const;
+  // Without a workspace the hidden activations are allocated per call.
+  void infer_batch(const Matrix& x, Matrix& y, InferWorkspace* ws = nullptr) const;
 
   // Per-layer views into params() (W is out x in, column-major).
   struct Layer {
@@ -118,14 +136,17 @@ class Mlp {
   Vector params_, grads_;
   uint32_t max_width_ = 0;
 
-  // Training caches (sized for the batch of the last forward).
+  float* out_data(size_t k) { return k + 1 == layers_.size() ? y_.data() : out_[k].buf.data(); }
+
+  // Training caches (holding the batch of the last forward).
   Eigen::Index batch_ = -1;
   bool have_forward_ = false;
-  Matrix x0_;                 // copy of the input
-  std::vector<Matrix> out_;   // per layer: activation output
-  std::vector<Matrix> zhat_;  // per layer with LN: normalised pre-activation
-  std::vector<RowVector> rstd_;  // per layer with LN: 1 / std per sample
-  Matrix dz_, dx_;            // backward scratch (max_width x B)
+  Scratch x0_;                    // copy of the input
+  std::vector<Scratch> out_;      // per hidden layer: activation output
+  Matrix y_;                      // the last layer's output
+  std::vector<Scratch> zhat_;     // per layer with LN: normalised pre-activation
+  std::vector<RowVector> rstd_;   // per layer with LN: 1 / std per sample
+  Scratch dz_, dx_;               // backward scratch (max_width x B)
 };
 
 }  // namespace lfd::nn

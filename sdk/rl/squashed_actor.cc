@@ -53,7 +53,7 @@ void SquashedGaussianActor::rsample_backward(const nn::Matrix& dactions,
 
 void SquashedGaussianActor::params(const nn::Matrix& x, nn::GaussianParams* p) const {
   nn::Matrix out;
-  net_.infer_batch(x, out);
+  net_.infer_batch(x, out, &ws_);
   nn::gaussian_params(head_, out, nullptr, p);
 }
 

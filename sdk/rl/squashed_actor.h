@@ -65,6 +65,9 @@ class SquashedGaussianActor {
   // The pending training pass.
   nn::GaussianParams p_;
   nn::Matrix eps_, a_, grad_out_;
+  // Hidden activations of sample/mode/params, reused across calls (the actor
+  // is used by one thread at a time, like every learner).
+  mutable nn::Mlp::InferWorkspace ws_;
   bool pending_rsample_ = false, pending_log_prob_ = false;
 };
 
