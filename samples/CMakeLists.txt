@@ -28,3 +28,22 @@ foreach(src ${LFD_SAMPLES})
     target_link_libraries(sample_${name} PRIVATE lfd m)
   endif()
 endforeach()
+
+# The samples that exist since 1.0, built once more from the 1.0 header
+# (tests/abi/v1_0/include, frozen) and run by tests/abi against today's library:
+# a host built at 1.0 keeps working.
+foreach(name dlopen_host record_and_clone)
+  set(t sample_${name}_v1_0)
+  add_executable(${t} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.c)
+  set_target_properties(${t} PROPERTIES OUTPUT_NAME ${name}_v1_0
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin BUILD_RPATH "${CMAKE_BINARY_DIR}/lib"
+    C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(${t} PRIVATE -Wall -Wextra -Werror -pedantic)
+  target_include_directories(${t} BEFORE PRIVATE ${CMAKE_SOURCE_DIR}/tests/abi/v1_0/include)
+  if(name STREQUAL "dlopen_host")
+    target_link_libraries(${t} PRIVATE ${CMAKE_DL_LIBS} m)
+    add_dependencies(${t} lfd)
+  else()
+    target_link_libraries(${t} PRIVATE lfd m)
+  endif()
+endforeach()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Records the ABI of a built liblfd.so as the new reference, for deliberate ABI changes:
-#   tests/abi/liblfd.symbols  the exported symbols (sorted, one per line)
 #   tests/abi/liblfd.abi      the abidw baseline that tests/abi's abidiff test compares with
+# (tests/abi/liblfd.symbols is generated from lfd.h by scripts/gen_api.py; this script
+# refuses a library whose exports differ from it.)
 #
 #   scripts/update_abi_manifest.sh [BUILD_DIR]     (default: build/release)
 #
@@ -44,11 +45,16 @@ if ! grep -q '[.]debug_info' <<< "$sections"; then
   exit 1
 fi
 
-printf '%s\n' "$symbols" > tests/abi/liblfd.symbols
+if [[ $symbols != "$(LC_ALL=C sort -u tests/abi/liblfd.symbols)" ]]; then
+  echo "update_abi_manifest.sh: $lib exports other symbols than tests/abi/liblfd.symbols" >&2
+  echo "(generated from lfd.h): run scripts/gen_api.py and rebuild" >&2
+  diff <(printf '%s\n' "$symbols") <(LC_ALL=C sort -u tests/abi/liblfd.symbols) >&2 || true
+  exit 1
+fi
 abidw --exported-interfaces-only --headers-dir include/lfd --drop-private-types --no-show-locs \
   --no-corpus-path --no-comp-dir-path --type-id-style hash --out-file tests/abi/liblfd.abi "$lib"
 # Translation-unit paths are informational (abidiff ignores them): keep them repo-relative.
 sed -i "s|path='$root/|path='|g" tests/abi/liblfd.abi
-echo "update_abi_manifest.sh: recorded $(wc -l < tests/abi/liblfd.symbols) symbols in" \
-  "tests/abi/liblfd.symbols and the abidw baseline tests/abi/liblfd.abi (from $lib)"
+echo "update_abi_manifest.sh: recorded the abidw baseline tests/abi/liblfd.abi of" \
+  "$(wc -l < tests/abi/liblfd.symbols) symbols (from $lib)"
 git -C "$root" --no-pager diff --stat -- tests/abi/liblfd.symbols tests/abi/liblfd.abi 2> /dev/null || true

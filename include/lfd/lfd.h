@@ -10,8 +10,9 @@
  * Conventions that hold for every call unless its comment says otherwise:
  *
  *  - Status. A call that can fail returns an lfd_status. LFD_OK is 0; every
- *    other value is an error. New status codes may be added in later versions;
- *    treat an unknown non-zero value as a generic failure.
+ *    other value is an error except LFD_LIST_END (see Lists). New status codes
+ *    may be added in later versions; treat an unknown non-zero value as a
+ *    generic failure.
  *  - Outputs. Outputs are written only on success. A failed call changes no
  *    handle and no file.
  *  - Errors. After a failure, lfd_last_error() returns a one-line message for
@@ -31,8 +32,38 @@
  *    name with the call that fills them and have no typedef: write
  *    `struct lfd_env_info info = LFD_ENV_INFO_INIT; lfd_env_info(env, &info);`.
  *  - Output structs. A caller sets `struct_size = sizeof(struct)` (or uses the
- *    matching *_INIT macro) before passing an output struct; the library fills
- *    the fields its version knows and that fit.
+ *    matching *_INIT macro) before passing an output struct. Structs grow only
+ *    by appending fields: the library accepts any struct_size from the
+ *    struct's 1.0 size up, writes min(struct_size, its own sizeof) bytes,
+ *    leaves the caller's bytes past that untouched, and sets struct_size to
+ *    the bytes it wrote (less than the caller's when the library is older
+ *    than the header the caller was built with).
+ *  - Options structs (input). Fill one with its *_INIT macro, or, from a
+ *    language without C macros, with lfd_*_options_init(&o, sizeof o), which
+ *    writes the defaults. Fields appended by later versions are read only
+ *    when struct_size covers them; the others take their defaults.
+ *  - Strings and bytes out (since 1.2). A call that copies out a string takes
+ *    (buf, capacity, length_out): when the value and its NUL fit in capacity
+ *    bytes it is copied NUL-terminated; otherwise the call returns
+ *    LFD_E_BUFFER_TOO_SMALL and writes nothing into buf. Either way
+ *    *length_out (when not NULL) receives the length without the NUL. buf =
+ *    NULL with capacity 0 asks for the length only and returns LFD_OK. Calls
+ *    from 1.0 and 1.1 answer a small buffer with LFD_E_INVALID_ARGUMENT
+ *    instead (each says so) and keep doing so.
+ *  - Lists (since 1.2). Every list is read one item at a time by index with a
+ *    call named lfd_*_at: items 0 .. count-1 give LFD_OK, and an index at or
+ *    past the end gives LFD_LIST_END, a normal outcome rather than an error:
+ *      for (uint32_t i = 0;; ++i) {
+ *        lfd_status s = lfd_config_key_at(cfg, i, buf, sizeof buf, NULL);
+ *        if (s == LFD_LIST_END) break;
+ *        if (s != LFD_OK) { ... lfd_last_error() ... }
+ *        ...
+ *      }
+ *  - Experimental calls. Calls declared in the "Experimental" section at the
+ *    end are not frozen: they may change or go away in any minor version, are
+ *    not in the lfd_api table, and are declared only when the host defines
+ *    LFD_EXPERIMENTAL_API before including this header (as zstd fences its
+ *    unstable API).
  *  - Nothing in this library aborts, exits, or writes to stdout/stderr unless
  *    the host installs a log callback with lfd_set_log_callback.
  */
@@ -93,6 +124,10 @@ typedef int32_t lfd_status;
 #define LFD_E_CONFIG 13           /* unknown config key or invalid value */
 #define LFD_E_NOT_FOUND 14        /* a named thing (env, algorithm, file) does not exist */
 #define LFD_E_INTERNAL 15         /* a bug in lfd; please report the message */
+#define LFD_E_BUFFER_TOO_SMALL 16 /* an output buffer is too small; the needed
+                                     size was written (since 1.2) */
+#define LFD_LIST_END 17           /* not an error: the index is past the last
+                                     item of a list (since 1.2) */
 
 /** Stable upper-case name of a status ("LFD_E_FORMAT"); "LFD_E_UNKNOWN" for a
  *  value this version does not know. The string is static. Thread-safe. */
@@ -176,7 +211,8 @@ LFD_API lfd_status lfd_config_set(lfd_config* cfg, const char* key,
  *  `capacity` bytes, and its length (without NUL) into *length_out if that is
  *  not NULL. Errors: LFD_E_INVALID_HANDLE, LFD_E_NOT_FOUND (key not set),
  *  LFD_E_INVALID_ARGUMENT (buf too small: *length_out still receives the
- *  needed length). */
+ *  needed length). 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_config_value. */
 LFD_API lfd_status lfd_config_get(const lfd_config* cfg, const char* key,
                                   char* buf, size_t capacity,
                                   size_t* length_out);
@@ -189,9 +225,23 @@ LFD_API lfd_status lfd_config_parse(lfd_config* cfg, const char* text);
 
 /** Copies the index-th key (keys in ascending byte order) like
  *  lfd_config_get; LFD_E_NOT_FOUND past the last key. Errors:
- *  LFD_E_INVALID_HANDLE, LFD_E_NOT_FOUND, LFD_E_INVALID_ARGUMENT. */
+ *  LFD_E_INVALID_HANDLE, LFD_E_NOT_FOUND, LFD_E_INVALID_ARGUMENT. 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_config_key_at. */
 LFD_API lfd_status lfd_config_key(const lfd_config* cfg, uint32_t index, char* buf,
                                   size_t capacity, size_t* length_out);
+
+/** Copies the value of `key` with the 1.2 buffer protocol (see "Strings and
+ *  bytes out"). Since lfd 1.2. Errors: LFD_E_INVALID_HANDLE,
+ *  LFD_E_INVALID_ARGUMENT (key NULL, buf NULL with capacity > 0),
+ *  LFD_E_NOT_FOUND (key not set), LFD_E_BUFFER_TOO_SMALL. */
+LFD_API lfd_status lfd_config_value(const lfd_config* cfg, const char* key, char* buf,
+                                    size_t capacity, size_t* length_out);
+
+/** The index-th key, keys in ascending byte order (see "Lists"). Since lfd
+ *  1.2. Errors: LFD_E_INVALID_HANDLE, LFD_E_BUFFER_TOO_SMALL; LFD_LIST_END
+ *  past the last key. */
+LFD_API lfd_status lfd_config_key_at(const lfd_config* cfg, uint32_t index, char* buf,
+                                     size_t capacity, size_t* length_out);
 
 /** Destroys a configuration. NULL is a no-op. Objects created with it keep
  *  their own copy of what they read. Errors: LFD_E_INVALID_HANDLE, LFD_E_BUSY. */
@@ -257,7 +307,7 @@ LFD_API lfd_status lfd_dataset_create_discrete(uint32_t obs_dim,
 
 /** Creates an empty dataset with the spaces of `env`: its observation size,
  *  its action space with the bounds, its named observation fields and its
- *  spec (lfd_dataset_env_spec). A dataset that knows its action bounds gives
+ *  env spec (see lfd_dataset_env_spec, experimental). A dataset that knows its action bounds gives
  *  learners what they need to keep their policies' actions inside them.
  *  Since lfd 1.2 (ABI version 3). Errors: LFD_E_INVALID_HANDLE,
  *  LFD_E_INVALID_ARGUMENT (out NULL). */
@@ -291,17 +341,6 @@ LFD_API lfd_status lfd_dataset_set_observation_bounds(lfd_dataset* ds, const flo
 LFD_API lfd_status lfd_dataset_observation_bounds(const lfd_dataset* ds, float* low_out,
                                                   float* high_out);
 
-/** Records which env the episodes come from (an env spec such as
- *  "mujoco:push"; "" = unknown). lfd_record and lfd_dataset_create_for_env
- *  set it; policies trained on the dataset carry it as metadata "env".
- *  Since lfd 1.2. Errors: LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (NULL
- *  or above 4096 bytes). */
-LFD_API lfd_status lfd_dataset_set_env_spec(lfd_dataset* ds, const char* spec);
-
-/** Copies the env spec like lfd_config_get ("" when unknown). Since lfd 1.2.
- *  Errors: LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (buffer too small). */
-LFD_API lfd_status lfd_dataset_env_spec(const lfd_dataset* ds, char* buf, size_t capacity,
-                                        size_t* length_out);
 
 /** Names the observation values [offset, offset+size) `name` (for example
  *  "goal"); learners use fields to treat parts of the state differently.
@@ -317,7 +356,8 @@ LFD_API lfd_status lfd_dataset_set_metadata(lfd_dataset* ds, const char* key,
                                             const char* value);
 
 /** Copies a metadata value like lfd_config_get. Errors: LFD_E_INVALID_HANDLE,
- *  LFD_E_NOT_FOUND, LFD_E_INVALID_ARGUMENT (buffer too small). */
+ *  LFD_E_NOT_FOUND, LFD_E_INVALID_ARGUMENT (buffer too small). 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_dataset_metadata. */
 LFD_API lfd_status lfd_dataset_get_metadata(const lfd_dataset* ds,
                                             const char* key, char* buf,
                                             size_t capacity,
@@ -326,17 +366,40 @@ LFD_API lfd_status lfd_dataset_get_metadata(const lfd_dataset* ds,
 /** Name, offset and size of the index-th named observation field (0 <=
  *  index < num_fields of lfd_dataset_info). name_out receives at most
  *  LFD_NAME_MAX bytes; any output may be NULL. Errors: LFD_E_INVALID_HANDLE,
- *  LFD_E_INVALID_ARGUMENT (index out of range). */
+ *  LFD_E_INVALID_ARGUMENT (index out of range). 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_dataset_field_at. */
 LFD_API lfd_status lfd_dataset_field(const lfd_dataset* ds, uint32_t index,
                                      char* name_out, uint32_t* offset_out,
                                      uint32_t* size_out);
 
 /** Copies the index-th metadata key (keys in ascending byte order) like
  *  lfd_config_get; LFD_E_NOT_FOUND past the last key, so a host lists keys
- *  by counting up from 0 until it gets LFD_E_NOT_FOUND. */
+ *  by counting up from 0 until it gets LFD_E_NOT_FOUND. 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_dataset_metadata_key_at. */
 LFD_API lfd_status lfd_dataset_metadata_key(const lfd_dataset* ds,
                                             uint32_t index, char* buf,
                                             size_t capacity, size_t* length_out);
+
+/** Copies a metadata value with the 1.2 buffer protocol. Since lfd 1.2.
+ *  Errors: LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (key NULL),
+ *  LFD_E_NOT_FOUND (key not set), LFD_E_BUFFER_TOO_SMALL. */
+LFD_API lfd_status lfd_dataset_metadata(const lfd_dataset* ds, const char* key, char* buf,
+                                        size_t capacity, size_t* length_out);
+
+/** The index-th metadata key, ascending byte order (see "Lists"). Since lfd
+ *  1.2. Errors: LFD_E_INVALID_HANDLE, LFD_E_BUFFER_TOO_SMALL; LFD_LIST_END
+ *  past the last key. */
+LFD_API lfd_status lfd_dataset_metadata_key_at(const lfd_dataset* ds, uint32_t index,
+                                               char* buf, size_t capacity,
+                                               size_t* length_out);
+
+/** The index-th named observation field, in the order they were set: its
+ *  name with the 1.2 buffer protocol, its offset and size (each output may be
+ *  NULL). Since lfd 1.2. Errors: LFD_E_INVALID_HANDLE,
+ *  LFD_E_BUFFER_TOO_SMALL; LFD_LIST_END past the last field. */
+LFD_API lfd_status lfd_dataset_field_at(const lfd_dataset* ds, uint32_t index, char* name,
+                                        size_t capacity, size_t* length_out,
+                                        uint32_t* offset_out, uint32_t* size_out);
 
 /** Begins recording an episode of quality `quality_level` (0 = best, larger
  *  = worse, -1 = unknown). Errors: LFD_E_INVALID_HANDLE, LFD_E_STATE (an
@@ -394,15 +457,30 @@ LFD_API lfd_status lfd_dataset_info(const lfd_dataset* ds,
 
 /** Statistics of the index-th quality level (0 <= index < num_levels, levels
  *  sorted ascending with -1 first). Errors: LFD_E_INVALID_HANDLE,
- *  LFD_E_INVALID_ARGUMENT (index out of range, out NULL). */
+ *  LFD_E_INVALID_ARGUMENT (index out of range, out NULL). 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_dataset_level_at. */
 LFD_API lfd_status lfd_dataset_level_info(const lfd_dataset* ds,
                                           uint32_t index, lfd_level_info* out);
 
 /** Summary of the index-th complete episode. Errors: LFD_E_INVALID_HANDLE,
- *  LFD_E_INVALID_ARGUMENT (index out of range). */
+ *  LFD_E_INVALID_ARGUMENT (index out of range). 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_dataset_episode_at. */
 LFD_API lfd_status lfd_dataset_episode_info(const lfd_dataset* ds,
                                             uint64_t index,
                                             lfd_episode_info* out);
+
+/** Statistics of the index-th quality level, best level first (see
+ *  "Lists"). Since lfd 1.2. Errors: LFD_E_INVALID_HANDLE,
+ *  LFD_E_INVALID_ARGUMENT (out NULL or struct_size too small); LFD_LIST_END
+ *  past the last level. */
+LFD_API lfd_status lfd_dataset_level_at(const lfd_dataset* ds, uint32_t index,
+                                        lfd_level_info* out);
+
+/** Summary of the index-th complete episode (see "Lists"). Since lfd 1.2.
+ *  Errors: LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (out NULL or
+ *  struct_size too small); LFD_LIST_END past the last episode. */
+LFD_API lfd_status lfd_dataset_episode_at(const lfd_dataset* ds, uint64_t index,
+                                          lfd_episode_info* out);
 
 /** Copies the index-th episode's data: obs_out receives (steps+1)*obs_dim
  *  floats, act_out steps*act_dim, reward_out steps; any may be NULL to skip.
@@ -526,7 +604,8 @@ LFD_API lfd_status lfd_env_action_bounds(const lfd_env* env, float* low_out,
 
 /** Name, offset and size of the index-th named observation field.
  *  name_out receives at most LFD_NAME_MAX bytes. Errors:
- *  LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (index out of range). */
+ *  LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (index out of range). 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_env_field_at. */
 LFD_API lfd_status lfd_env_field(const lfd_env* env, uint32_t index,
                                  char* name_out, uint32_t* offset_out,
                                  uint32_t* size_out);
@@ -549,7 +628,8 @@ LFD_API lfd_status lfd_env_set_state(lfd_env* env, const double* state,
  *  example "builtin:point_reach,builtin:mountain_car,...,mujoco:hopper,...")
  *  into buf like lfd_config_get: the built-in tasks, then the tasks of each
  *  adapter library found (see lfd_env_create). Errors: LFD_E_INVALID_ARGUMENT
- *  (buffer too small). */
+ *  (buffer too small). 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_env_spec_at. */
 LFD_API lfd_status lfd_env_list(char* buf, size_t capacity, size_t* length_out);
 
 /** Writes a one-line description of a task's options into buf like
@@ -557,9 +637,29 @@ LFD_API lfd_status lfd_env_list(char* buf, size_t capacity, size_t* length_out);
  *  example "reward=dense (dense|sparse_progress): reward variant; ...".
  *  `spec` is "prefix:name" (options after '?' are ignored). Errors:
  *  LFD_E_INVALID_ARGUMENT, LFD_E_NOT_FOUND, LFD_E_UNSUPPORTED (adapter
- *  library missing). */
+ *  library missing). 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_env_description. */
 LFD_API lfd_status lfd_env_describe(const char* spec, char* buf, size_t capacity,
                                     size_t* length_out);
+
+/** The index-th named observation field of the env, like
+ *  lfd_dataset_field_at. Since lfd 1.2. Errors: LFD_E_INVALID_HANDLE,
+ *  LFD_E_BUFFER_TOO_SMALL; LFD_LIST_END past the last field. */
+LFD_API lfd_status lfd_env_field_at(const lfd_env* env, uint32_t index, char* name,
+                                    size_t capacity, size_t* length_out,
+                                    uint32_t* offset_out, uint32_t* size_out);
+
+/** The index-th task spec lfd can create, in lfd_env_list's order: the
+ *  built-in tasks, then each adapter library's (see "Lists"). Since lfd 1.2.
+ *  Errors: LFD_E_BUFFER_TOO_SMALL; LFD_LIST_END past the last task. */
+LFD_API lfd_status lfd_env_spec_at(uint32_t index, char* buf, size_t capacity,
+                                   size_t* length_out);
+
+/** lfd_env_describe with the 1.2 buffer protocol. Since lfd 1.2. Errors:
+ *  LFD_E_INVALID_ARGUMENT (spec NULL), LFD_E_NOT_FOUND, LFD_E_UNSUPPORTED
+ *  (adapter library missing), LFD_E_BUFFER_TOO_SMALL. */
+LFD_API lfd_status lfd_env_description(const char* spec, char* buf, size_t capacity,
+                                       size_t* length_out);
 
 /** Destroys an env (calling the host's destroy callback). NULL is a no-op.
  *  Errors: LFD_E_INVALID_HANDLE, LFD_E_BUSY. */
@@ -667,6 +767,12 @@ typedef struct lfd_record_options {
 } lfd_record_options;
 #define LFD_RECORD_OPTIONS_INIT {sizeof(lfd_record_options), 10, 0, 0, 0, 0.0f, 0, 0.0f, 0}
 
+/** Writes the defaults of LFD_RECORD_OPTIONS_INIT into the first `size`
+ *  bytes of *options (size = sizeof(lfd_record_options) of the caller's
+ *  header) and sets struct_size = size. Since lfd 1.2. Errors:
+ *  LFD_E_INVALID_ARGUMENT (options NULL, size below the 1.0 size). */
+LFD_API lfd_status lfd_record_options_init(lfd_record_options* options, size_t size);
+
 /** Rolls out `policy` (or, if NULL, the env's scripted expert) with noise,
  *  appending the episodes to `ds`. The dataset must match the env's spaces;
  *  what it does not know yet it takes from the env: the fields, the action
@@ -709,9 +815,16 @@ LFD_API lfd_status lfd_learner_create(const char* algorithm,
                                       lfd_learner** out);
 
 /** Writes a comma-separated list of the registered algorithms into buf
- *  (like lfd_config_get). Errors: LFD_E_INVALID_ARGUMENT. */
+ *  (like lfd_config_get). Errors: LFD_E_INVALID_ARGUMENT. 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_learner_algorithm_at. */
 LFD_API lfd_status lfd_learner_list(char* buf, size_t capacity,
                                     size_t* length_out);
+
+/** The index-th registered algorithm, in lfd_learner_list's order (see
+ *  "Lists"). Since lfd 1.2. Errors: LFD_E_BUFFER_TOO_SMALL; LFD_LIST_END
+ *  past the last algorithm. */
+LFD_API lfd_status lfd_learner_algorithm_at(uint32_t index, char* buf, size_t capacity,
+                                            size_t* length_out);
 
 /** Copies the complete episodes of `ds` into the learner. May be called
  *  several times before training starts; spaces must agree.
@@ -801,7 +914,8 @@ LFD_API lfd_status lfd_policy_save(const lfd_policy* policy, const char* path);
 
 /** Serializes the policy into buf (a whole .lfdp image) if it fits in
  *  capacity bytes; *size_out receives the needed size either way.
- *  Errors: LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (too small). */
+ *  Errors: LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (too small). 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_policy_serialize. */
 LFD_API lfd_status lfd_policy_save_memory(const lfd_policy* policy, void* buf,
                                           size_t capacity, size_t* size_out);
 
@@ -823,16 +937,38 @@ LFD_API lfd_status lfd_policy_info(const lfd_policy* policy,
 
 /** Copies a metadata value of the snapshot (e.g. "config", "dataset_digest",
  *  "sdk_version") like lfd_config_get. Errors: LFD_E_INVALID_HANDLE,
- *  LFD_E_NOT_FOUND, LFD_E_INVALID_ARGUMENT. */
+ *  LFD_E_NOT_FOUND, LFD_E_INVALID_ARGUMENT. 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_policy_metadata. */
 LFD_API lfd_status lfd_policy_get_metadata(const lfd_policy* policy,
                                            const char* key, char* buf,
                                            size_t capacity, size_t* length_out);
 
 /** Copies the index-th metadata key of the snapshot (ascending order) like
- *  lfd_config_get; LFD_E_NOT_FOUND past the last key. */
+ *  lfd_config_get; LFD_E_NOT_FOUND past the last key. 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_policy_metadata_key_at. */
 LFD_API lfd_status lfd_policy_metadata_key(const lfd_policy* policy,
                                            uint32_t index, char* buf,
                                            size_t capacity, size_t* length_out);
+
+/** Serializes the policy (a whole .lfdp image) into buf with the 1.2 buffer
+ *  protocol: *size_out receives the size either way, and buf = NULL,
+ *  capacity = 0 asks for it. Since lfd 1.2. Errors: LFD_E_INVALID_HANDLE,
+ *  LFD_E_INVALID_ARGUMENT (size_out NULL), LFD_E_BUFFER_TOO_SMALL. */
+LFD_API lfd_status lfd_policy_serialize(const lfd_policy* policy, void* buf, size_t capacity,
+                                        size_t* size_out);
+
+/** Copies a metadata value of the snapshot with the 1.2 buffer protocol.
+ *  Since lfd 1.2. Errors: LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (key
+ *  NULL), LFD_E_NOT_FOUND (key not set), LFD_E_BUFFER_TOO_SMALL. */
+LFD_API lfd_status lfd_policy_metadata(const lfd_policy* policy, const char* key, char* buf,
+                                       size_t capacity, size_t* length_out);
+
+/** The index-th metadata key of the snapshot, ascending byte order (see
+ *  "Lists"). Since lfd 1.2. Errors: LFD_E_INVALID_HANDLE,
+ *  LFD_E_BUFFER_TOO_SMALL; LFD_LIST_END past the last key. */
+LFD_API lfd_status lfd_policy_metadata_key_at(const lfd_policy* policy, uint32_t index,
+                                              char* buf, size_t capacity,
+                                              size_t* length_out);
 
 /** Destroys a policy. NULL is a no-op. Must not race with lfd_policy_act.
  *  Errors: LFD_E_INVALID_HANDLE, LFD_E_BUSY (an act call is running). */
@@ -862,12 +998,34 @@ LFD_API lfd_status lfd_evaluate(const lfd_policy* policy, lfd_env* env,
                                 uint32_t episodes, uint64_t seed,
                                 lfd_eval_result* out);
 
-/** lfd_evaluate with a progress callback (phase "eval", units episodes). */
+/** lfd_evaluate with a progress callback (phase "eval", units episodes). 
+ *  Kept for 1.0 and 1.1 callers; new code uses lfd_eval. */
 LFD_API lfd_status lfd_evaluate_with_progress(const lfd_policy* policy,
                                               lfd_env* env, uint32_t episodes,
                                               uint64_t seed,
                                               lfd_eval_result* out,
                                               lfd_progress_fn cb, void* user);
+
+/** Options of lfd_eval. */
+typedef struct lfd_eval_options {
+  uint32_t struct_size;     /* sizeof(lfd_eval_options) */
+  uint32_t episodes;        /* episodes to run (default 10) */
+  uint64_t seed;            /* episode i is reset with seed + i (default 0) */
+  lfd_progress_fn progress; /* called per episode (phase "eval"); may be NULL */
+  void* user;               /* passed to progress */
+} lfd_eval_options;
+#define LFD_EVAL_OPTIONS_INIT {sizeof(lfd_eval_options), 10, 0, NULL, NULL}
+
+/** Writes the defaults of LFD_EVAL_OPTIONS_INIT into the first `size` bytes
+ *  of *options and sets struct_size = size. Since lfd 1.2. Errors:
+ *  LFD_E_INVALID_ARGUMENT (options NULL, size below the 1.2 size). */
+LFD_API lfd_status lfd_eval_options_init(lfd_eval_options* options, size_t size);
+
+/** lfd_evaluate with its settings and progress callback in an options
+ *  struct; options may be NULL for the defaults. Since lfd 1.2. Errors: as
+ *  lfd_evaluate, and LFD_E_CANCELLED when the callback asks to stop. */
+LFD_API lfd_status lfd_eval(const lfd_policy* policy, lfd_env* env,
+                            const lfd_eval_options* options, lfd_eval_result* out);
 
 /* ------------------------------------------------------------------------ */
 /* Function table for dlopen hosts                                          */
@@ -959,8 +1117,23 @@ typedef struct lfd_api {
   lfd_status (*dataset_action_bounds)(const lfd_dataset* ds, float* low_out, float* high_out);
   lfd_status (*dataset_set_observation_bounds)(lfd_dataset* ds, const float* low, const float* high);
   lfd_status (*dataset_observation_bounds)(const lfd_dataset* ds, float* low_out, float* high_out);
-  lfd_status (*dataset_set_env_spec)(lfd_dataset* ds, const char* spec);
-  lfd_status (*dataset_env_spec)(const lfd_dataset* ds, char* buf, size_t capacity, size_t* length_out);
+  lfd_status (*config_value)(const lfd_config* cfg, const char* key, char* buf, size_t capacity, size_t* length_out);
+  lfd_status (*config_key_at)(const lfd_config* cfg, uint32_t index, char* buf, size_t capacity, size_t* length_out);
+  lfd_status (*dataset_metadata)(const lfd_dataset* ds, const char* key, char* buf, size_t capacity, size_t* length_out);
+  lfd_status (*dataset_metadata_key_at)(const lfd_dataset* ds, uint32_t index, char* buf, size_t capacity, size_t* length_out);
+  lfd_status (*dataset_field_at)(const lfd_dataset* ds, uint32_t index, char* name, size_t capacity, size_t* length_out, uint32_t* offset_out, uint32_t* size_out);
+  lfd_status (*dataset_level_at)(const lfd_dataset* ds, uint32_t index, lfd_level_info* out);
+  lfd_status (*dataset_episode_at)(const lfd_dataset* ds, uint64_t index, lfd_episode_info* out);
+  lfd_status (*env_field_at)(const lfd_env* env, uint32_t index, char* name, size_t capacity, size_t* length_out, uint32_t* offset_out, uint32_t* size_out);
+  lfd_status (*env_spec_at)(uint32_t index, char* buf, size_t capacity, size_t* length_out);
+  lfd_status (*env_description)(const char* spec, char* buf, size_t capacity, size_t* length_out);
+  lfd_status (*record_options_init)(lfd_record_options* options, size_t size);
+  lfd_status (*learner_algorithm_at)(uint32_t index, char* buf, size_t capacity, size_t* length_out);
+  lfd_status (*policy_serialize)(const lfd_policy* policy, void* buf, size_t capacity, size_t* size_out);
+  lfd_status (*policy_metadata)(const lfd_policy* policy, const char* key, char* buf, size_t capacity, size_t* length_out);
+  lfd_status (*policy_metadata_key_at)(const lfd_policy* policy, uint32_t index, char* buf, size_t capacity, size_t* length_out);
+  lfd_status (*eval_options_init)(lfd_eval_options* options, size_t size);
+  lfd_status (*eval)(const lfd_policy* policy, lfd_env* env, const lfd_eval_options* options, lfd_eval_result* out);
   /* ---- end of version 3 (lfd 1.2) ---- */
 } lfd_api;
 
@@ -972,6 +1145,31 @@ LFD_API const lfd_api* lfd_get_api(uint32_t abi_version);
 
 /** Signature of lfd_get_api, for dlsym. */
 typedef const lfd_api* (*lfd_get_api_fn)(uint32_t abi_version);
+
+/* ------------------------------------------------------------------------ */
+/* Experimental                                                             */
+/* ------------------------------------------------------------------------ */
+
+/* Not frozen: these calls may change or go away in any minor version. They
+ * are exported under the symbol version LFD_EXPERIMENTAL (the frozen calls
+ * are under LFD_1), have no slot in the lfd_api table, and are declared only
+ * when the host defines LFD_EXPERIMENTAL_API before including this header. */
+#ifdef LFD_EXPERIMENTAL_API
+
+/** Records which env the episodes come from (an env spec such as
+ *  "mujoco:push"; "" = unknown). lfd_record and lfd_dataset_create_for_env
+ *  set it; policies trained on the dataset carry it as metadata "env".
+ *  Experimental until env specs from other ecosystems (Gymnasium ids,
+ *  Minari datasets) have their form. Errors: LFD_E_INVALID_HANDLE,
+ *  LFD_E_INVALID_ARGUMENT (NULL or above 4096 bytes). */
+LFD_API lfd_status lfd_dataset_set_env_spec(lfd_dataset* ds, const char* spec);
+
+/** Copies the env spec ("" when unknown) with the 1.2 buffer protocol.
+ *  Errors: LFD_E_INVALID_HANDLE, LFD_E_BUFFER_TOO_SMALL. */
+LFD_API lfd_status lfd_dataset_env_spec(const lfd_dataset* ds, char* buf, size_t capacity,
+                                        size_t* length_out);
+
+#endif /* LFD_EXPERIMENTAL_API */
 
 #ifdef __cplusplus
 } /* extern "C" */

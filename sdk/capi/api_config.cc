@@ -50,15 +50,31 @@ LFD_API lfd_status lfd_config_set(lfd_config* cfg, const char* key, const char* 
   });
 }
 
-LFD_API lfd_status lfd_config_get(const lfd_config* cfg, const char* key, char* buf,
-                                  size_t capacity, size_t* length_out) {
-  return guard("lfd_config_get", [&] {
+namespace {
+
+lfd_status config_value(const char* fn, const lfd_config* cfg, const char* key, char* buf,
+                        size_t capacity, size_t* length_out, BufferProtocol protocol) {
+  return guard(fn, [&] {
     auto h = lookup<Config>(cfg, Kind::kConfig, Access::kShared, "cfg");
     require_arg(key, "key");
     auto it = h->find(key);
     if (it == h->end()) fail(LFD_E_NOT_FOUND, "key '%s' is not set", key);
-    copy_string_out(it->second, buf, capacity, length_out);
+    copy_string_out(it->second, buf, capacity, length_out, protocol);
   });
+}
+
+}  // namespace
+
+LFD_API lfd_status lfd_config_get(const lfd_config* cfg, const char* key, char* buf,
+                                  size_t capacity, size_t* length_out) {
+  return config_value("lfd_config_get", cfg, key, buf, capacity, length_out,
+                      BufferProtocol::kLegacy);
+}
+
+LFD_API lfd_status lfd_config_value(const lfd_config* cfg, const char* key, char* buf,
+                                    size_t capacity, size_t* length_out) {
+  return config_value("lfd_config_value", cfg, key, buf, capacity, length_out,
+                      BufferProtocol::kSince1_2);
 }
 
 LFD_API lfd_status lfd_config_parse(lfd_config* cfg, const char* text) {
@@ -73,7 +89,15 @@ LFD_API lfd_status lfd_config_key(const lfd_config* cfg, uint32_t index, char* b
                                   size_t capacity, size_t* length_out) {
   return guard("lfd_config_key", [&] {
     auto h = lookup<Config>(cfg, Kind::kConfig, Access::kShared, "cfg");
-    copy_string_out(nth_key(*h, index), buf, capacity, length_out);
+    copy_string_out(nth_key(*h, index), buf, capacity, length_out, BufferProtocol::kLegacy);
+  });
+}
+
+LFD_API lfd_status lfd_config_key_at(const lfd_config* cfg, uint32_t index, char* buf,
+                                     size_t capacity, size_t* length_out) {
+  return guard("lfd_config_key_at", [&] {
+    auto h = lookup<Config>(cfg, Kind::kConfig, Access::kShared, "cfg");
+    copy_string_out(key_at(*h, index), buf, capacity, length_out);
   });
 }
 

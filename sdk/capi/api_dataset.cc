@@ -1,4 +1,7 @@
 // lfd_dataset_*.
+// The env spec calls are experimental (lfd.h).
+#define LFD_EXPERIMENTAL_API
+
 #include <cmath>
 #include <cstring>
 
@@ -25,6 +28,38 @@ Handle<Dataset> dataset_rw(lfd_dataset* ds) {
 }
 Handle<Dataset> dataset_ro(const lfd_dataset* ds, const char* arg = "ds") {
   return lookup<Dataset>(ds, Kind::kDataset, Access::kShared, arg);
+}
+
+lfd_status dataset_metadata(const char* fn, const lfd_dataset* ds, const char* key, char* buf,
+                            size_t capacity, size_t* length_out, BufferProtocol protocol) {
+  return guard(fn, [&] {
+    auto h = dataset_ro(ds);
+    require_arg(key, "key");
+    auto it = h->metadata().find(key);
+    if (it == h->metadata().end()) fail(LFD_E_NOT_FOUND, "metadata key '%s' is not set", key);
+    copy_string_out(it->second, buf, capacity, length_out, protocol);
+  });
+}
+
+lfd_level_info level_info_of(const LevelStats& s) {
+  lfd_level_info r{};
+  r.level = s.level;
+  r.episodes = s.episodes;
+  r.steps = s.steps;
+  r.mean_return = s.mean_return;
+  r.std_return = s.std_return;
+  r.success_rate = s.success_rate;
+  r.mean_length = s.mean_length;
+  return r;
+}
+
+lfd_episode_info episode_info_of(const Episode& ep) {
+  lfd_episode_info r{};
+  r.quality_level = ep.quality_level;
+  r.steps = ep.steps();
+  r.end_flags = ep.end_flags;
+  r.episode_return = ep.episode_return();
+  return r;
 }
 
 lfd_dataset* wrap(Dataset* d) {
@@ -181,13 +216,14 @@ LFD_API lfd_status lfd_dataset_set_metadata(lfd_dataset* ds, const char* key, co
 
 LFD_API lfd_status lfd_dataset_get_metadata(const lfd_dataset* ds, const char* key, char* buf,
                                             size_t capacity, size_t* length_out) {
-  return guard("lfd_dataset_get_metadata", [&] {
-    auto h = dataset_ro(ds);
-    require_arg(key, "key");
-    auto it = h->metadata().find(key);
-    if (it == h->metadata().end()) fail(LFD_E_NOT_FOUND, "metadata key '%s' is not set", key);
-    copy_string_out(it->second, buf, capacity, length_out);
-  });
+  return dataset_metadata("lfd_dataset_get_metadata", ds, key, buf, capacity, length_out,
+                          BufferProtocol::kLegacy);
+}
+
+LFD_API lfd_status lfd_dataset_metadata(const lfd_dataset* ds, const char* key, char* buf,
+                                        size_t capacity, size_t* length_out) {
+  return dataset_metadata("lfd_dataset_metadata", ds, key, buf, capacity, length_out,
+                          BufferProtocol::kSince1_2);
 }
 
 LFD_API lfd_status lfd_dataset_field(const lfd_dataset* ds, uint32_t index, char* name_out,
@@ -202,7 +238,25 @@ LFD_API lfd_status lfd_dataset_metadata_key(const lfd_dataset* ds, uint32_t inde
                                             size_t capacity, size_t* length_out) {
   return guard("lfd_dataset_metadata_key", [&] {
     auto h = dataset_ro(ds);
-    copy_string_out(nth_key(h->metadata(), index), buf, capacity, length_out);
+    copy_string_out(nth_key(h->metadata(), index), buf, capacity, length_out,
+                    BufferProtocol::kLegacy);
+  });
+}
+
+LFD_API lfd_status lfd_dataset_metadata_key_at(const lfd_dataset* ds, uint32_t index, char* buf,
+                                               size_t capacity, size_t* length_out) {
+  return guard("lfd_dataset_metadata_key_at", [&] {
+    auto h = dataset_ro(ds);
+    copy_string_out(key_at(h->metadata(), index), buf, capacity, length_out);
+  });
+}
+
+LFD_API lfd_status lfd_dataset_field_at(const lfd_dataset* ds, uint32_t index, char* name,
+                                        size_t capacity, size_t* length_out,
+                                        uint32_t* offset_out, uint32_t* size_out) {
+  return guard("lfd_dataset_field_at", [&] {
+    auto h = dataset_ro(ds);
+    copy_field_at(h->fields(), index, name, capacity, length_out, offset_out, size_out);
   });
 }
 
@@ -285,10 +339,8 @@ LFD_API lfd_status lfd_dataset_load_memory(const void* bytes, size_t size, lfd_d
 LFD_API lfd_status lfd_dataset_info(const lfd_dataset* ds, struct lfd_dataset_info* out) {
   return guard("lfd_dataset_info", [&] {
     auto h = dataset_ro(ds);
-    require_struct(out, out ? out->struct_size : 0, sizeof(struct lfd_dataset_info), "out");
-    struct lfd_dataset_info r;
-    std::memset(&r, 0, sizeof r);
-    r.struct_size = sizeof r;
+    require_out(out, "out");
+    struct lfd_dataset_info r {};
     r.obs_dim = h->obs_dim();
     r.act_dim = h->act_dim();
     r.action_kind = h->action_space().kind;
@@ -308,7 +360,7 @@ LFD_API lfd_status lfd_dataset_info(const lfd_dataset* ds, struct lfd_dataset_in
       r.mean_return = ret / static_cast<double>(r.episodes);
       r.success_rate = succ / static_cast<double>(r.episodes);
     }
-    *out = r;
+    write_out(out, r);
   });
 }
 
@@ -316,22 +368,23 @@ LFD_API lfd_status lfd_dataset_level_info(const lfd_dataset* ds, uint32_t index,
                                           lfd_level_info* out) {
   return guard("lfd_dataset_level_info", [&] {
     auto h = dataset_ro(ds);
-    require_struct(out, out ? out->struct_size : 0, sizeof(lfd_level_info), "out");
+    require_out(out, "out");
     const auto stats = h->level_stats();
     if (index >= stats.size())
       fail(LFD_E_INVALID_ARGUMENT, "index is %u; the dataset has %zu quality levels", index,
            stats.size());
-    const LevelStats& s = stats[index];
-    lfd_level_info r;
-    r.struct_size = sizeof r;
-    r.level = s.level;
-    r.episodes = s.episodes;
-    r.steps = s.steps;
-    r.mean_return = s.mean_return;
-    r.std_return = s.std_return;
-    r.success_rate = s.success_rate;
-    r.mean_length = s.mean_length;
-    *out = r;
+    write_out(out, level_info_of(stats[index]));
+  });
+}
+
+LFD_API lfd_status lfd_dataset_level_at(const lfd_dataset* ds, uint32_t index,
+                                        lfd_level_info* out) {
+  return guard("lfd_dataset_level_at", [&] {
+    auto h = dataset_ro(ds);
+    require_out(out, "out");
+    const auto stats = h->level_stats();
+    require_list_index(index, stats.size());
+    write_out(out, level_info_of(stats[index]));
   });
 }
 
@@ -339,18 +392,21 @@ LFD_API lfd_status lfd_dataset_episode_info(const lfd_dataset* ds, uint64_t inde
                                             lfd_episode_info* out) {
   return guard("lfd_dataset_episode_info", [&] {
     auto h = dataset_ro(ds);
-    require_struct(out, out ? out->struct_size : 0, sizeof(lfd_episode_info), "out");
+    require_out(out, "out");
     if (index >= h->episodes().size())
       fail(LFD_E_INVALID_ARGUMENT, "index is %llu; the dataset has %zu episodes",
            static_cast<unsigned long long>(index), h->episodes().size());
-    const Episode& ep = h->episodes()[index];
-    lfd_episode_info r;
-    r.struct_size = sizeof r;
-    r.quality_level = ep.quality_level;
-    r.steps = ep.steps();
-    r.end_flags = ep.end_flags;
-    r.episode_return = ep.episode_return();
-    *out = r;
+    write_out(out, episode_info_of(h->episodes()[index]));
+  });
+}
+
+LFD_API lfd_status lfd_dataset_episode_at(const lfd_dataset* ds, uint64_t index,
+                                          lfd_episode_info* out) {
+  return guard("lfd_dataset_episode_at", [&] {
+    auto h = dataset_ro(ds);
+    require_out(out, "out");
+    require_list_index(index, h->episodes().size());
+    write_out(out, episode_info_of(h->episodes()[index]));
   });
 }
 

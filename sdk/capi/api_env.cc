@@ -31,11 +31,9 @@ lfd_env* wrap(std::unique_ptr<Env> e) {
 
 }  // namespace
 
-void lfd::capi::fill_env_info(const Env& env, struct lfd_env_info* out) {
+struct lfd_env_info lfd::capi::env_info_of(const Env& env) {
   const EnvSpec& s = env.spec();
-  struct lfd_env_info r;
-  std::memset(&r, 0, sizeof r);
-  r.struct_size = sizeof r;
+  struct lfd_env_info r {};
   r.obs_dim = s.obs_dim;
   r.act_dim = s.act_space.dim;
   r.action_kind = s.act_space.kind;
@@ -46,7 +44,7 @@ void lfd::capi::fill_env_info(const Env& env, struct lfd_env_info* out) {
   r.state_dim = s.state_dim;
   r.num_fields = static_cast<uint32_t>(s.fields.size());
   std::snprintf(r.name, sizeof r.name, "%s", s.name.c_str());
-  *out = r;
+  return r;
 }
 
 extern "C" {
@@ -97,8 +95,8 @@ LFD_API lfd_status lfd_env_step(lfd_env* env, const float* act, float* obs_out,
 LFD_API lfd_status lfd_env_info(const lfd_env* env, struct lfd_env_info* out) {
   return guard("lfd_env_info", [&] {
     auto h = env_ro(env);
-    require_struct(out, out ? out->struct_size : 0, sizeof(struct lfd_env_info), "out");
-    fill_env_info(*h->env, out);
+    require_out(out, "out");
+    write_out(out, env_info_of(*h->env));
   });
 }
 
@@ -124,6 +122,16 @@ LFD_API lfd_status lfd_env_field(const lfd_env* env, uint32_t index, char* name_
     auto h = env_ro(env);
     copy_field_out(h->env->spec().fields, index, "env '" + h->env->spec().name + "'", name_out,
                    offset_out, size_out);
+  });
+}
+
+LFD_API lfd_status lfd_env_field_at(const lfd_env* env, uint32_t index, char* name,
+                                    size_t capacity, size_t* length_out, uint32_t* offset_out,
+                                    uint32_t* size_out) {
+  return guard("lfd_env_field_at", [&] {
+    auto h = env_ro(env);
+    copy_field_at(h->env->spec().fields, index, name, capacity, length_out, offset_out,
+                  size_out);
   });
 }
 
@@ -168,13 +176,30 @@ LFD_API lfd_status lfd_env_list(char* buf, size_t capacity, size_t* length_out) 
   return guard("lfd_env_list", [&] {
     std::string names;
     for (const auto& n : env_names()) names += (names.empty() ? "" : ",") + n;
-    copy_string_out(names, buf, capacity, length_out);
+    copy_string_out(names, buf, capacity, length_out, BufferProtocol::kLegacy);
+  });
+}
+
+LFD_API lfd_status lfd_env_spec_at(uint32_t index, char* buf, size_t capacity,
+                                   size_t* length_out) {
+  return guard("lfd_env_spec_at", [&] {
+    const std::vector<std::string> names = env_names();
+    require_list_index(index, names.size());
+    copy_string_out(names[index], buf, capacity, length_out);
   });
 }
 
 LFD_API lfd_status lfd_env_describe(const char* spec, char* buf, size_t capacity,
                                     size_t* length_out) {
   return guard("lfd_env_describe", [&] {
+    require_arg(spec, "spec");
+    copy_string_out(describe_env(spec), buf, capacity, length_out, BufferProtocol::kLegacy);
+  });
+}
+
+LFD_API lfd_status lfd_env_description(const char* spec, char* buf, size_t capacity,
+                                       size_t* length_out) {
+  return guard("lfd_env_description", [&] {
     require_arg(spec, "spec");
     copy_string_out(describe_env(spec), buf, capacity, length_out);
   });

@@ -65,7 +65,16 @@ LFD_API lfd_status lfd_learner_list(char* buf, size_t capacity, size_t* length_o
   return guard("lfd_learner_list", [&] {
     std::string names;
     for (const auto& info : learner_registry()) names += (names.empty() ? "" : ",") + info.name;
-    copy_string_out(names, buf, capacity, length_out);
+    copy_string_out(names, buf, capacity, length_out, BufferProtocol::kLegacy);
+  });
+}
+
+LFD_API lfd_status lfd_learner_algorithm_at(uint32_t index, char* buf, size_t capacity,
+                                            size_t* length_out) {
+  return guard("lfd_learner_algorithm_at", [&] {
+    const auto& reg = learner_registry();
+    require_list_index(index, reg.size());
+    copy_string_out(reg[index].name, buf, capacity, length_out);
   });
 }
 
@@ -120,7 +129,7 @@ LFD_API lfd_status lfd_learner_train(lfd_learner* learner, uint64_t budget, lfd_
 LFD_API lfd_status lfd_learner_iterate(lfd_learner* learner, lfd_train_report* out) {
   return guard("lfd_learner_iterate", [&] {
     auto h = learner_rw(learner);
-    require_struct(out, out ? out->struct_size : 0, sizeof(lfd_train_report), "out");
+    require_out(out, "out");
     check_online_ready(*h);
     EnvBinding bind(*h);
     ProgressReporter none(nullptr, nullptr, "train", 0);
@@ -132,8 +141,7 @@ LFD_API lfd_status lfd_learner_iterate(lfd_learner* learner, lfd_train_report* o
       throw;
     }
     h->learner->set_env(nullptr);
-    lfd_train_report o;
-    o.struct_size = sizeof o;
+    lfd_train_report o{};
     o.finished = r.finished ? 1 : 0;
     o.iteration = r.iteration;
     o.steps = r.steps;
@@ -141,7 +149,7 @@ LFD_API lfd_status lfd_learner_iterate(lfd_learner* learner, lfd_train_report* o
     o.validation_loss = r.validation_loss;
     o.train_return = r.train_return;
     o.elapsed_seconds = r.elapsed_seconds;
-    *out = o;
+    write_out(out, o);
   });
 }
 

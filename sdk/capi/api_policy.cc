@@ -22,6 +22,18 @@ namespace {
 Handle<PolicyObject> policy_ro(const lfd_policy* p) {
   return lookup<PolicyObject>(p, Kind::kPolicy, Access::kShared, "policy");
 }
+
+lfd_status policy_metadata(const char* fn, const lfd_policy* policy, const char* key, char* buf,
+                           size_t capacity, size_t* length_out, BufferProtocol protocol) {
+  return guard(fn, [&] {
+    auto h = policy_ro(policy);
+    require_arg(key, "key");
+    const auto& md = h->policy->snapshot().metadata;
+    auto it = md.find(key);
+    if (it == md.end()) fail(LFD_E_NOT_FOUND, "policy metadata key '%s' is not set", key);
+    copy_string_out(it->second, buf, capacity, length_out, protocol);
+  });
+}
 }  // namespace
 
 extern "C" {
@@ -66,6 +78,17 @@ LFD_API lfd_status lfd_policy_save_memory(const lfd_policy* policy, void* buf, s
   });
 }
 
+LFD_API lfd_status lfd_policy_serialize(const lfd_policy* policy, void* buf, size_t capacity,
+                                        size_t* size_out) {
+  return guard("lfd_policy_serialize", [&] {
+    auto h = policy_ro(policy);
+    require_arg(size_out, "size_out");
+    const std::vector<uint8_t> bytes = serialize_policy(h->policy->snapshot());
+    copy_bytes_out(bytes.data(), bytes.size(), false, buf, capacity, size_out,
+                   BufferProtocol::kSince1_2);
+  });
+}
+
 LFD_API lfd_status lfd_policy_act(const lfd_policy* policy, const float* obs, float* act_out) {
   return guard("lfd_policy_act", [&] {
     auto h = policy_ro(policy);
@@ -99,11 +122,9 @@ LFD_API lfd_status lfd_policy_act_batch(const lfd_policy* policy, uint32_t n, co
 LFD_API lfd_status lfd_policy_info(const lfd_policy* policy, struct lfd_policy_info* out) {
   return guard("lfd_policy_info", [&] {
     auto h = policy_ro(policy);
-    require_struct(out, out ? out->struct_size : 0, sizeof(struct lfd_policy_info), "out");
+    require_out(out, "out");
     const PolicySnapshot& s = h->policy->snapshot();
-    struct lfd_policy_info r;
-    std::memset(&r, 0, sizeof r);
-    r.struct_size = sizeof r;
+    struct lfd_policy_info r {};
     r.obs_dim = s.obs_dim;
     r.act_dim = s.act_space.dim;
     r.action_kind = s.act_space.kind;
@@ -112,27 +133,36 @@ LFD_API lfd_status lfd_policy_info(const lfd_policy* policy, struct lfd_policy_i
     r.num_networks = static_cast<uint32_t>(s.networks.size());
     for (const auto& n : s.networks) r.num_parameters += n.num_parameters();
     std::snprintf(r.algorithm, sizeof r.algorithm, "%s", s.algorithm.c_str());
-    *out = r;
+    write_out(out, r);
   });
 }
 
 LFD_API lfd_status lfd_policy_get_metadata(const lfd_policy* policy, const char* key, char* buf,
                                            size_t capacity, size_t* length_out) {
-  return guard("lfd_policy_get_metadata", [&] {
-    auto h = policy_ro(policy);
-    require_arg(key, "key");
-    const auto& md = h->policy->snapshot().metadata;
-    auto it = md.find(key);
-    if (it == md.end()) fail(LFD_E_NOT_FOUND, "policy metadata key '%s' is not set", key);
-    copy_string_out(it->second, buf, capacity, length_out);
-  });
+  return policy_metadata("lfd_policy_get_metadata", policy, key, buf, capacity, length_out,
+                         BufferProtocol::kLegacy);
+}
+
+LFD_API lfd_status lfd_policy_metadata(const lfd_policy* policy, const char* key, char* buf,
+                                       size_t capacity, size_t* length_out) {
+  return policy_metadata("lfd_policy_metadata", policy, key, buf, capacity, length_out,
+                         BufferProtocol::kSince1_2);
 }
 
 LFD_API lfd_status lfd_policy_metadata_key(const lfd_policy* policy, uint32_t index, char* buf,
                                            size_t capacity, size_t* length_out) {
   return guard("lfd_policy_metadata_key", [&] {
     auto h = policy_ro(policy);
-    copy_string_out(nth_key(h->policy->snapshot().metadata, index), buf, capacity, length_out);
+    copy_string_out(nth_key(h->policy->snapshot().metadata, index), buf, capacity, length_out,
+                    BufferProtocol::kLegacy);
+  });
+}
+
+LFD_API lfd_status lfd_policy_metadata_key_at(const lfd_policy* policy, uint32_t index,
+                                              char* buf, size_t capacity, size_t* length_out) {
+  return guard("lfd_policy_metadata_key_at", [&] {
+    auto h = policy_ro(policy);
+    copy_string_out(key_at(h->policy->snapshot().metadata, index), buf, capacity, length_out);
   });
 }
 

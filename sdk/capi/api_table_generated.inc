@@ -79,13 +79,28 @@
   lfd_dataset_action_bounds, \
   lfd_dataset_set_observation_bounds, \
   lfd_dataset_observation_bounds, \
-  lfd_dataset_set_env_spec, \
-  lfd_dataset_env_spec,
+  lfd_config_value, \
+  lfd_config_key_at, \
+  lfd_dataset_metadata, \
+  lfd_dataset_metadata_key_at, \
+  lfd_dataset_field_at, \
+  lfd_dataset_level_at, \
+  lfd_dataset_episode_at, \
+  lfd_env_field_at, \
+  lfd_env_spec_at, \
+  lfd_env_description, \
+  lfd_record_options_init, \
+  lfd_learner_algorithm_at, \
+  lfd_policy_serialize, \
+  lfd_policy_metadata, \
+  lfd_policy_metadata_key_at, \
+  lfd_eval_options_init, \
+  lfd_eval,
 
 namespace lfd::capi {
 constexpr uint32_t kApiVersions = 3;
 // kApiSize[v]: sizeof the version-v table (index 0 unused).
-constexpr size_t kApiSize[4] = {0, 8 + 65 * sizeof(void*), 8 + 73 * sizeof(void*), 8 + 80 * sizeof(void*)};
+constexpr size_t kApiSize[4] = {0, 8 + 65 * sizeof(void*), 8 + 73 * sizeof(void*), 8 + 95 * sizeof(void*)};
 }  // namespace lfd::capi
 
 static_assert(offsetof(lfd_api, config_key) == lfd::capi::kApiSize[1], "version 2's slots must follow version 1's");

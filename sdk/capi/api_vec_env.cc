@@ -93,8 +93,8 @@ LFD_API lfd_status lfd_vec_env_info(const lfd_vec_env* venv, struct lfd_env_info
                                     uint32_t* num_envs_out) {
   return guard("lfd_vec_env_info", [&] {
     auto h = lookup<VecEnv>(venv, Kind::kVecEnv, Access::kShared, "venv");
-    require_struct(out, out ? out->struct_size : 0, sizeof(struct lfd_env_info), "out");
-    fill_env_info(h->env(0), out);
+    require_out(out, "out");
+    write_out(out, env_info_of(h->env(0)));
     if (num_envs_out) *num_envs_out = h->size();
   });
 }

@@ -31,16 +31,17 @@ void log(int32_t level, const std::string& message) noexcept {
   if (g_log_fn) g_log_fn(level, message.c_str(), g_log_user);
 }
 
-void copy_string_out(const std::string& s, char* buf, size_t capacity, size_t* length_out) {
+void copy_bytes_out(const void* data, size_t n, bool nul, void* buf, size_t capacity,
+                    size_t* size_out, BufferProtocol protocol) {
   if (!buf && capacity != 0) fail(LFD_E_INVALID_ARGUMENT, "argument 'buf' is NULL");
-  if (s.size() + 1 > capacity) {
-    if (length_out) *length_out = s.size();
-    fail(LFD_E_INVALID_ARGUMENT, "buffer of %zu bytes is too small; %zu are needed", capacity,
-         s.size() + 1);
-  }
-  std::memcpy(buf, s.data(), s.size());
-  buf[s.size()] = '\0';
-  if (length_out) *length_out = s.size();
+  const size_t need = n + (nul ? 1 : 0);
+  if (size_out) *size_out = n;
+  if (!buf && protocol == BufferProtocol::kSince1_2) return;  // a query of the size
+  if (need > capacity || !buf)
+    fail(protocol == BufferProtocol::kSince1_2 ? LFD_E_BUFFER_TOO_SMALL : LFD_E_INVALID_ARGUMENT,
+         "buffer of %zu bytes is too small; %zu are needed", capacity, need);
+  if (n) std::memcpy(buf, data, n);
+  if (nul) static_cast<char*>(buf)[n] = '\0';
 }
 
 void copy_field_out(const std::vector<ObsField>& fields, uint32_t index, const std::string& owner,
@@ -51,6 +52,15 @@ void copy_field_out(const std::vector<ObsField>& fields, uint32_t index, const s
   if (name_out) std::snprintf(name_out, LFD_NAME_MAX, "%s", fields[index].name.c_str());
   if (offset_out) *offset_out = fields[index].offset;
   if (size_out) *size_out = fields[index].size;
+}
+
+void copy_field_at(const std::vector<ObsField>& fields, uint32_t index, char* name,
+                   size_t capacity, size_t* length_out, uint32_t* offset_out, uint32_t* size_out) {
+  require_list_index(index, fields.size());
+  const ObsField& f = fields[index];
+  copy_string_out(f.name, name, capacity, length_out);
+  if (offset_out) *offset_out = f.offset;
+  if (size_out) *size_out = f.size;
 }
 
 lfd_status set_log_callback(lfd_log_fn fn, int32_t max_level, void* user) noexcept {

@@ -4,6 +4,7 @@
 #ifndef LFD_SDK_CAPI_BOUNDARY_H_
 #define LFD_SDK_CAPI_BOUNDARY_H_
 
+#include <algorithm>
 #include <cstddef>
 #include <cstring>
 #include <iterator>
@@ -14,6 +15,7 @@
 #include "capi/handle_registry.h"
 #include "core/error.h"
 #include "core/space.h"
+#include "core/versioned_struct.h"
 #include "lfd/lfd.h"
 
 namespace lfd::capi {
@@ -31,6 +33,7 @@ lfd_status guard(const char* fn, F&& body) noexcept {
     body();
     return LFD_OK;
   } catch (const Error& e) {
+    if (e.code() == LFD_LIST_END) return LFD_LIST_END;  // not an error: no message
     std::string msg;
     try {
       msg = std::string(fn) + ": " + e.what();
@@ -52,7 +55,7 @@ inline void require_arg(const void* p, const char* name) {
   if (!p) fail(LFD_E_INVALID_ARGUMENT, "argument '%s' is NULL", name);
 }
 
-// Checks an output struct's struct_size against the v1 size.
+// Checks an input struct's struct_size against its 1.0 size.
 inline void require_struct(const void* p, uint32_t struct_size, size_t v1_size,
                            const char* name) {
   require_arg(p, name);
@@ -63,18 +66,83 @@ inline void require_struct(const void* p, uint32_t struct_size, size_t v1_size,
          name, struct_size, v1_size);
 }
 
-// Copies `s` into a caller buffer per the lfd_config_get convention.
-void copy_string_out(const std::string& s, char* buf, size_t capacity, size_t* length_out);
+// Output structs grow by appending fields. Each one's size at 1.0 (its last
+// 1.0 field's end): every caller since 1.0 passes at least this much.
+template <typename T>
+constexpr size_t kOutStructV1Size = 0;
+#define LFD_OUT_STRUCT_V1(T, last) \
+  template <>                      \
+  constexpr size_t kOutStructV1Size<T> = offsetof(T, last) + sizeof(static_cast<T*>(nullptr)->last)
+LFD_OUT_STRUCT_V1(struct lfd_dataset_info, success_rate);
+LFD_OUT_STRUCT_V1(lfd_level_info, mean_length);
+LFD_OUT_STRUCT_V1(lfd_episode_info, episode_return);
+LFD_OUT_STRUCT_V1(struct lfd_env_info, name);
+LFD_OUT_STRUCT_V1(lfd_train_report, elapsed_seconds);
+LFD_OUT_STRUCT_V1(struct lfd_policy_info, algorithm);
+LFD_OUT_STRUCT_V1(lfd_eval_result, mean_length);
+#undef LFD_OUT_STRUCT_V1
+
+// Checks an output struct before the work: not NULL, and struct_size at
+// least the 1.0 size (a larger size, from a newer header, is fine).
+template <typename T>
+void require_out(const T* out, const char* name) {
+  static_assert(kOutStructV1Size<T> > 0, "list the struct in boundary.h");
+  require_arg(out, name);
+  require_struct(out, out->struct_size, kOutStructV1Size<T>, name);
+}
+
+// Writes an output struct checked by require_out (see write_versioned).
+template <typename T>
+void write_out(T* out, T value) {
+  static_assert(kOutStructV1Size<T> > 0, "list the struct in boundary.h");
+  write_versioned(out, value);
+}
+
+// The two buffer protocols of lfd.h ("Strings and bytes out"): a buffer too
+// small is LFD_E_BUFFER_TOO_SMALL since 1.2, LFD_E_INVALID_ARGUMENT in the
+// calls of 1.0 and 1.1.
+enum class BufferProtocol { kSince1_2, kLegacy };
+
+// Copies `n` bytes into a caller buffer of `capacity`; *size_out (if not
+// NULL) receives n either way. `nul` adds a terminating NUL (strings). Since
+// 1.2, buf NULL with capacity 0 is a query of the size (LFD_OK).
+void copy_bytes_out(const void* data, size_t n, bool nul, void* buf, size_t capacity,
+                    size_t* size_out, BufferProtocol protocol);
+
+// Copies `s` NUL-terminated into a caller buffer.
+inline void copy_string_out(const std::string& s, char* buf, size_t capacity, size_t* length_out,
+                            BufferProtocol protocol = BufferProtocol::kSince1_2) {
+  copy_bytes_out(s.data(), s.size(), true, buf, capacity, length_out, protocol);
+}
+
+// The list protocol of lfd.h ("Lists"): throws what guard() turns into
+// LFD_LIST_END when index is past the last of `count` items.
+inline void require_list_index(uint64_t index, size_t count) {
+  if (index >= count) fail(LFD_LIST_END, "index %llu is past the last of %zu items",
+                           static_cast<unsigned long long>(index), count);
+}
 
 // Writes the index-th field per lfd_env_field / lfd_dataset_field (outputs may
 // be NULL); `owner` ("env 'x'", "the dataset") names the holder in the error.
 void copy_field_out(const std::vector<ObsField>& fields, uint32_t index, const std::string& owner,
                     char* name_out, uint32_t* offset_out, uint32_t* size_out);
+// The same per lfd_env_field_at / lfd_dataset_field_at.
+void copy_field_at(const std::vector<ObsField>& fields, uint32_t index, char* name,
+                   size_t capacity, size_t* length_out, uint32_t* offset_out, uint32_t* size_out);
 
-// The index-th key of a map (LFD_E_NOT_FOUND past the end).
+// The index-th key of a map: LFD_E_NOT_FOUND past the end (the 1.0 calls).
 template <typename Map>
 const std::string& nth_key(const Map& m, uint32_t index) {
   if (index >= m.size()) fail(LFD_E_NOT_FOUND, "index %u is past the last of %zu keys", index, m.size());
+  auto it = m.begin();
+  std::advance(it, index);
+  return it->first;
+}
+
+// The index-th key of a map per the list protocol.
+template <typename Map>
+const std::string& key_at(const Map& m, uint32_t index) {
+  require_list_index(index, m.size());
   auto it = m.begin();
   std::advance(it, index);
   return it->first;

@@ -24,8 +24,8 @@ struct PolicyObject {
   std::unique_ptr<const Policy> policy;
 };
 
-// Fills an lfd_env_info (lfd_env_info, lfd_vec_env_info).
-void fill_env_info(const Env& env, struct lfd_env_info* out);
+// An env's lfd_env_info (lfd_env_info, lfd_vec_env_info).
+struct lfd_env_info env_info_of(const Env& env);
 
 // Config of a (possibly NULL) handle, copied.
 Config config_of(const lfd_config* cfg);

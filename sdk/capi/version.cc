@@ -24,6 +24,8 @@ LFD_API const char* lfd_status_name(lfd_status status) {
     case LFD_E_CONFIG: return "LFD_E_CONFIG";
     case LFD_E_NOT_FOUND: return "LFD_E_NOT_FOUND";
     case LFD_E_INTERNAL: return "LFD_E_INTERNAL";
+    case LFD_E_BUFFER_TOO_SMALL: return "LFD_E_BUFFER_TOO_SMALL";
+    case LFD_LIST_END: return "LFD_LIST_END";
     default: return "LFD_E_UNKNOWN";
   }
 }

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/thread_error.h"
+#include "core/versioned_struct.h"
 
 namespace lfd {
 
@@ -130,15 +131,10 @@ std::vector<ObsField> read_fields(const lfd_env_callbacks& cb) {
 }  // namespace
 
 std::unique_ptr<Env> make_callback_env(const lfd_env_callbacks& in, void* user) {
-  if (in.struct_size < LFD_ENV_CALLBACKS_V1_SIZE)
-    fail(LFD_E_INVALID_ARGUMENT,
-         "cb->struct_size is %u; expected at least %zu (sizeof(lfd_env_callbacks))",
-         in.struct_size, static_cast<size_t>(LFD_ENV_CALLBACKS_V1_SIZE));
   // A smaller struct_size comes from the 1.0 header (the later fields stay
   // zero); a larger one from a newer header: only the fields known here are
   // read.
-  lfd_env_callbacks cb{};
-  std::memcpy(&cb, &in, std::min<size_t>(in.struct_size, sizeof cb));
+  lfd_env_callbacks cb = read_versioned(in, LFD_ENV_CALLBACKS_V1_SIZE, lfd_env_callbacks{}, "cb");
   if (cb.reset == nullptr) fail(LFD_E_INVALID_ARGUMENT, "cb->reset is NULL; it is required");
   if (cb.step == nullptr) fail(LFD_E_INVALID_ARGUMENT, "cb->step is NULL; it is required");
   if (cb.obs_dim < 1 || cb.obs_dim > kMaxDim)

@@ -76,6 +76,16 @@ endif()
 
 lfd_abi_test(abi.abidiff_verdict ${LFD_PYTHON3} ${LFD_ABI_DIR}/check_abidiff_test.py)
 
+# ---- A host built against the 1.0 header (tests/abi/v1_0/include, frozen) with
+# its 1.0 struct sizes, against today's library.
+add_executable(abi_v1_0_structs_test v1_0_structs_test.c)
+target_include_directories(abi_v1_0_structs_test BEFORE PRIVATE ${LFD_ABI_DIR}/v1_0/include)
+target_link_libraries(abi_v1_0_structs_test PRIVATE lfd)
+set_target_properties(abi_v1_0_structs_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+  C_EXTENSIONS OFF BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
+target_compile_options(abi_v1_0_structs_test PRIVATE -Wall -Wextra -Werror)
+lfd_abi_test(abi.v1_0_structs abi_v1_0_structs_test)
+
 # ---- Everything that lists the calls matches lfd.h (scripts/gen_api.py).
 lfd_abi_test(abi.api_generated ${LFD_PYTHON3} ${CMAKE_SOURCE_DIR}/scripts/gen_api.py --check)
 
@@ -101,6 +111,18 @@ if(TARGET sample_record_and_clone AND TARGET sample_dlopen_host)
     LABELS "abi;samples" TIMEOUT 600)
 
   # Synthetic observations, library found through LFD_LIBRARY.
+  # The same two samples built from the 1.0 header (samples/CMakeLists.txt).
+  add_test(NAME samples.record_and_clone_v1_0
+    COMMAND sample_record_and_clone_v1_0 ${out}/policy_v1_0.lfdp ${out}/demos_v1_0.lfdd)
+  set_tests_properties(samples.record_and_clone_v1_0 PROPERTIES
+    FIXTURES_REQUIRED samples_dir FIXTURES_SETUP samples_policy_v1_0
+    LABELS "abi;samples" TIMEOUT 600)
+  add_test(NAME samples.dlopen_host_v1_0
+    COMMAND sample_dlopen_host_v1_0 --steps 200 ${out}/policy_v1_0.lfdp)
+  set_tests_properties(samples.dlopen_host_v1_0 PROPERTIES
+    ENVIRONMENT "LFD_LIBRARY=${lib}" FIXTURES_REQUIRED samples_policy_v1_0
+    PASS_REGULAR_EXPRESSION "dlopen_host: OK" LABELS "abi;samples" TIMEOUT 120)
+
   add_test(NAME samples.dlopen_host COMMAND sample_dlopen_host --steps 200 ${out}/policy.lfdp)
   set_tests_properties(samples.dlopen_host PROPERTIES
     ENVIRONMENT "LFD_LIBRARY=${lib}" FIXTURES_REQUIRED samples_policy

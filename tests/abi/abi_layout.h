@@ -33,6 +33,7 @@
   S(lfd_train_report, 56)        \
   S(struct lfd_policy_info, 168) \
   S(lfd_eval_result, 40)         \
+  S(lfd_eval_options, 32)        \
   S(lfd_status, 4)               \
   S(lfd_log_fn, 8)               \
   S(lfd_progress_fn, 8)          \
@@ -138,6 +139,11 @@
   F(lfd_eval_result, std_return, 16, double)              \
   F(lfd_eval_result, success_rate, 24, double)            \
   F(lfd_eval_result, mean_length, 32, double)             \
+  F(lfd_eval_options, struct_size, 0, uint32_t)           \
+  F(lfd_eval_options, episodes, 4, uint32_t)              \
+  F(lfd_eval_options, seed, 8, uint64_t)                  \
+  F(lfd_eval_options, progress, 16, lfd_progress_fn)      \
+  F(lfd_eval_options, user, 24, void*)                    \
   F(lfd_api, struct_size, 0, uint32_t)                    \
   F(lfd_api, abi_version, 4, uint32_t)
 
@@ -161,6 +167,8 @@
   M(LFD_E_CONFIG, 13)                                                           \
   M(LFD_E_NOT_FOUND, 14)                                                        \
   M(LFD_E_INTERNAL, 15)                                                         \
+  M(LFD_E_BUFFER_TOO_SMALL, 16)                                                 \
+  M(LFD_LIST_END, 17)                                                           \
   M(LFD_LOG_ERROR, 0)                                                           \
   M(LFD_LOG_WARNING, 1)                                                         \
   M(LFD_LOG_INFO, 2)                                                            \
@@ -184,7 +192,7 @@
   N(LFD_E_INVALID_HANDLE) N(LFD_E_DIMENSION) N(LFD_E_NUMERIC) N(LFD_E_FORMAT) N(LFD_E_IO) \
       N(LFD_E_CALLBACK) N(LFD_E_BUSY) N(LFD_E_CANCELLED) N(LFD_E_UNSUPPORTED)             \
           N(LFD_E_OUT_OF_MEMORY) N(LFD_E_STATE) N(LFD_E_CONFIG) N(LFD_E_NOT_FOUND)        \
-              N(LFD_E_INTERNAL)
+              N(LFD_E_INTERNAL) N(LFD_E_BUFFER_TOO_SMALL) N(LFD_LIST_END)
 
 /* I(type, init macro): every *_INIT macro must set struct_size to sizeof(type). */
 #define LFD_ABI_INITS(I)                            \
@@ -195,7 +203,8 @@
   I(lfd_record_options, LFD_RECORD_OPTIONS_INIT)    \
   I(lfd_train_report, LFD_TRAIN_REPORT_INIT)        \
   I(struct lfd_policy_info, LFD_POLICY_INFO_INIT)   \
-  I(lfd_eval_result, LFD_EVAL_RESULT_INIT)
+  I(lfd_eval_result, LFD_EVAL_RESULT_INIT)          \
+  I(lfd_eval_options, LFD_EVAL_OPTIONS_INIT)
 
 /* The expected values are those of the x86_64 System V (LP64) ABI. */
 #if defined(__x86_64__) && defined(__LP64__)

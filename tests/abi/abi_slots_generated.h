@@ -7,8 +7,8 @@
 #define LFD_ABI_V1_LAST_SLOT policy_metadata_key
 #define LFD_ABI_V2_TABLE_SIZE 592
 #define LFD_ABI_V2_LAST_SLOT set_error
-#define LFD_ABI_V3_TABLE_SIZE 648
-#define LFD_ABI_V3_LAST_SLOT dataset_env_spec
+#define LFD_ABI_V3_TABLE_SIZE 768
+#define LFD_ABI_V3_LAST_SLOT eval
 
 /* T(slot, function, byte offset) for every slot, in table order. */
 #define LFD_ABI_API_SLOTS(T) \
@@ -90,7 +90,22 @@
   T(dataset_action_bounds, lfd_dataset_action_bounds, 608) \
   T(dataset_set_observation_bounds, lfd_dataset_set_observation_bounds, 616) \
   T(dataset_observation_bounds, lfd_dataset_observation_bounds, 624) \
-  T(dataset_set_env_spec, lfd_dataset_set_env_spec, 632) \
-  T(dataset_env_spec, lfd_dataset_env_spec, 640)
+  T(config_value, lfd_config_value, 632) \
+  T(config_key_at, lfd_config_key_at, 640) \
+  T(dataset_metadata, lfd_dataset_metadata, 648) \
+  T(dataset_metadata_key_at, lfd_dataset_metadata_key_at, 656) \
+  T(dataset_field_at, lfd_dataset_field_at, 664) \
+  T(dataset_level_at, lfd_dataset_level_at, 672) \
+  T(dataset_episode_at, lfd_dataset_episode_at, 680) \
+  T(env_field_at, lfd_env_field_at, 688) \
+  T(env_spec_at, lfd_env_spec_at, 696) \
+  T(env_description, lfd_env_description, 704) \
+  T(record_options_init, lfd_record_options_init, 712) \
+  T(learner_algorithm_at, lfd_learner_algorithm_at, 720) \
+  T(policy_serialize, lfd_policy_serialize, 728) \
+  T(policy_metadata, lfd_policy_metadata, 736) \
+  T(policy_metadata_key_at, lfd_policy_metadata_key_at, 744) \
+  T(eval_options_init, lfd_eval_options_init, 752) \
+  T(eval, lfd_eval, 760)
 
 #endif /* LFD_TESTS_ABI_ABI_SLOTS_GENERATED_H_ */

@@ -17,13 +17,18 @@ lfd.h: lfd_api's new slots, options structs read up to their struct_size):
 "type size changed from A to B" with only "data member insertion(s)" at
 offsets >= A. Any deletion, retyped member or moved offset fails.
 
+Functions under the symbol version LFD_EXPERIMENTAL (lfd.h's experimental
+section) are suppressed: they may change or go away in any minor version.
+
 Usage: check_abidiff.py --baseline liblfd.abi [--baseline older.abi ...] --lib liblfd.so
        [--abidiff PATH]
 """
 import argparse
+import os
 import re
 import subprocess
 import sys
+import tempfile
 
 
 def only_appended_members(report):
@@ -67,9 +72,16 @@ def check_one(args, baseline):
     # No --headers-dir2: the baseline is written without source locations (so that it does
     # not churn with every comment in lfd.h), and abidiff would then treat its types as
     # private and filter their changes out. Exported functions only take public types.
+    # The calls of lfd.h's experimental section (symbol version LFD_EXPERIMENTAL) are not
+    # frozen: abidiff leaves their removal or change out of its verdict.
+    with tempfile.NamedTemporaryFile("w", suffix=".abignore", delete=False) as sup:
+        sup.write("[suppress_function]\n  symbol_version = LFD_EXPERIMENTAL\n")
     cmd = [args.abidiff, "--no-show-locs", "--fail-no-debug-info", "--exported-interfaces-only",
-           baseline, args.lib]
-    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+           "--suppressions", sup.name, baseline, args.lib]
+    try:
+        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    finally:
+        os.unlink(sup.name)
     rc = proc.returncode
     out = proc.stdout
     print("$ " + " ".join(cmd))

@@ -94,6 +94,18 @@ def dynamic_symbols(lib, which):
     return syms
 
 
+def experimental_functions(header):
+    """The calls of the header's experimental section (exported under LFD_EXPERIMENTAL,
+    without a table slot)."""
+    text = open(header, encoding="utf-8").read()
+    m = re.search(r"#ifdef LFD_EXPERIMENTAL_API(.*?)#endif /\* LFD_EXPERIMENTAL_API \*/", text,
+                  flags=re.S)
+    if not m:
+        return []
+    body = re.sub(r"/\*.*?\*/", " ", m.group(1), flags=re.S)
+    return sorted(set(re.findall(r"\bLFD_API\b[^;{]*?\b(lfd_\w+)\s*\(", body)))
+
+
 def header_functions(header):
     text = open(header, encoding="utf-8").read()
     text = re.sub(r"/\*.*?\*/", " ", text, flags=re.S)  # comments may mention calls
@@ -182,6 +194,15 @@ def main():
     for n in unversioned:
         problems.append("exported symbol %s has no LFD_* version node (version %s)" %
                         (n, exports[n][0]))
+    experimental = experimental_functions(args.header)
+    for n, (v, _) in sorted(exports.items()):
+        if n in leaks or n in unversioned:
+            continue
+        want = "LFD_EXPERIMENTAL" if n in experimental else "LFD_1"
+        if v != want:
+            problems.append("exported symbol %s has version node %s; lfd.h %s it, so it "
+                            "belongs to %s" % (n, v, "fences" if n in experimental else
+                                               "freezes", want))
     not_functions = sorted(n for n, (_, k) in exports.items() if n not in leaks and k not in "TW")
     for n in not_functions:
         problems.append("exported symbol %s is not a function (nm type %s); the ABI exports "
@@ -207,7 +228,9 @@ def main():
     # 3b. the function table covers every public call (DESIGN: "every public call, in a
     # fixed order"), and each slot names a declared function.
     slots = table_slots(args.header)
-    for n in sorted(declared - set(slots) - {"lfd_get_api"}):
+    for n in sorted(set(experimental) & set(slots)):
+        problems.append("%s is experimental but has a slot in lfd_api" % n)
+    for n in sorted(declared - set(slots) - {"lfd_get_api"} - set(experimental)):
         problems.append("%s is declared in lfd.h but has no slot in lfd_api (a dlopen host "
                         "cannot reach it)" % n)
     for n in sorted(set(slots) - declared):

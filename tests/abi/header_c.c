@@ -105,7 +105,7 @@ int main(void) {
   expect(strcmp(lfd_status_name(code), #code) == 0, "lfd_status_name(" #code ") == \"" #code "\"");
   LFD_ABI_STATUSES(LFD_STATUS_CHECK)
   expect(strcmp(lfd_status_name(-1), "LFD_E_UNKNOWN") == 0, "lfd_status_name(-1)");
-  expect(strcmp(lfd_status_name(16), "LFD_E_UNKNOWN") == 0, "lfd_status_name(16)");
+  expect(strcmp(lfd_status_name(18), "LFD_E_UNKNOWN") == 0, "lfd_status_name(18)");
   expect(strcmp(lfd_status_name(INT32_MAX), "LFD_E_UNKNOWN") == 0, "lfd_status_name(INT32_MAX)");
 
   expect(lfd_version() == LFD_VERSION_NUMBER, "lfd_version() == LFD_VERSION_NUMBER");

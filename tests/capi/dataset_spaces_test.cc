@@ -1,6 +1,9 @@
 // Datasets that know their spaces (lfd 1.2): created for an env, bounds set
 // by a host, filled in by lfd_record, kept in the file, and policies trained
 // on them that stay inside the action bounds and name their env.
+// The env spec calls are experimental (lfd.h).
+#define LFD_EXPERIMENTAL_API
+
 #include <cmath>
 #include <cstring>
 

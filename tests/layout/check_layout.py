@@ -19,6 +19,9 @@ ROOT = os.path.abspath(next((a for a in sys.argv[1:] if not a.startswith("--")),
                             os.path.join(os.path.dirname(__file__), "..", "..")))
 CODE_DIRS = ["sdk", "adapters", "bindings", "samples", "bench", "tests", "include"]
 SOURCE_EXT = (".cc", ".h", ".c", ".py", ".inc")
+# Frozen copies of released public headers (tests/abi/v1_0/include: the 1.0
+# lfd.h, byte for byte), which the ABI tests compile old hosts against.
+FROZEN = ("tests/abi/v1_0/",)
 
 # Each sdk/ folder and the folders it may include (itself included). The
 # arrows of docs/ARCHITECTURE.md: capi -> learners -> rl, eval -> policy, env
@@ -59,8 +62,9 @@ def files():
         for base, dirs, names in os.walk(os.path.join(ROOT, d)):
             dirs[:] = [x for x in dirs if x not in ("__pycache__",) and not x.startswith(".")]
             for n in names:
-                if n.endswith(SOURCE_EXT):
-                    yield os.path.relpath(os.path.join(base, n), ROOT)
+                rel = os.path.relpath(os.path.join(base, n), ROOT)
+                if n.endswith(SOURCE_EXT) and not rel.startswith(FROZEN):
+                    yield rel
 
 
 def area_of(rel):

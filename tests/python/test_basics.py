@@ -11,6 +11,19 @@ class VersionTest(unittest.TestCase):
         self.assertEqual(lfd.version() // 1000000, 1)
         self.assertRegex(lfd.version_string(), r"^1\.\d+\.\d+$")
         self.assertGreaterEqual(lfd.abi_version(), 1)
+
+    def test_binding_reports_the_header_and_library_versions(self):
+        import os
+        import re
+        header = open(os.path.join(os.path.dirname(__file__), "..", "..", "include", "lfd",
+                                   "lfd.h")).read()
+        want = ".".join(re.search(r"#define LFD_VERSION_%s (\d+)" % k, header).group(1)
+                        for k in ("MAJOR", "MINOR", "PATCH"))
+        self.assertEqual(lfd.__version__, want)
+        # The library built from this tree is the one loaded here.
+        self.assertEqual(lfd.version_string(), want)
+        abi = int(re.search(r"#define LFD_ABI_VERSION (\d+)", header).group(1))
+        self.assertEqual(lfd.abi_version(), abi)
         self.assertTrue(lfd.library_path())
 
     def test_status_names(self):

@@ -24,7 +24,9 @@ from .info import (DatasetInfo, EnvInfo, EpisodeInfo, EvalResult, LevelInfo, Pol
 from .learner import Learner, learners
 from .policy import Policy
 
-__version__ = "1.2.0"
+# The version of lfd.h this binding was generated from; version_string() is
+# the loaded library's (equal or newer).
+__version__ = "%d.%d.%d" % (_native.VERSION_MAJOR, _native.VERSION_MINOR, _native.VERSION_PATCH)
 
 
 def version():

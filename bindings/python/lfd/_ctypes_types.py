@@ -108,6 +108,11 @@ class EvalResultStruct(_Sized):
                 ("mean_length", ctypes.c_double)]
 
 
+class EvalOptionsStruct(_Sized):
+    _fields_ = [("struct_size", u32), ("episodes", u32), ("seed", u64),
+                ("progress", PROGRESS_FN), ("user", ctypes.c_void_p)]
+
+
 _S = i32  # lfd_status
 _cp = ctypes.c_char_p
 _vp = ctypes.c_void_p

@@ -116,46 +116,79 @@ def encode(text, what):
     return text.encode("utf-8")
 
 
-def read_fields(getter, handle, count):
-    """Named observation fields through lfd_env_field / lfd_dataset_field,
-    as (name, offset, size) tuples."""
-    out = []
-    for i in range(count):
-        name = ctypes.create_string_buffer(NAME_MAX)
-        offset, size = ctypes.c_uint32(), ctypes.c_uint32()
-        check(getter(handle, i, name, ctypes.byref(offset), ctypes.byref(size)))
-        out.append((name.value.decode(), offset.value, size.value))
-    return out
-
-
-def list_keys(getter, handle):
-    """All keys of a getter(handle, index, buf, capacity, length) that
-    answers LFD_E_NOT_FOUND past the last one, in the library's order."""
-    keys = []
-    while True:
-        index = len(keys)
-        key = get_string(lambda h, buf, cap, size: getter(h, index, buf, cap, size), handle, None)
-        if key is None:
-            return keys
-        keys.append(key)
-
-
-def get_string(getter, handle, key):
-    """Reads a string with a config_get-style getter, growing the buffer
-    once if the library reports a longer value. None if the key is unset."""
+def get_string(getter, *args, absent_ok=False):
+    """A string through a getter with lfd 1.2's buffer protocol,
+    getter(*args, buf, capacity, length_out): asks for the length first, then
+    reads. With absent_ok, None when the getter answers LFD_E_NOT_FOUND (a key
+    not set)."""
     size = ctypes.c_size_t(0)
-    capacity = 256
-    for _ in range(2):
+    for _ in range(3):
+        status = getter(*args, None, 0, ctypes.byref(size))
+        if status == E_NOT_FOUND and absent_ok:
+            return None
+        check(status)
+        capacity = size.value + 1
         buf = ctypes.create_string_buffer(capacity)
-        args = ([handle] if handle is not None else []) + \
-            ([encode(key, "key")] if key is not None else [])
         status = getter(*args, buf, capacity, ctypes.byref(size))
         if status == OK:
             return buf.raw[:size.value].decode("utf-8", "replace")
-        if status == E_NOT_FOUND:
-            return None
-        if status == E_INVALID_ARGUMENT and size.value + 1 > capacity:
-            capacity = size.value + 1
-            continue
+        if status != E_BUFFER_TOO_SMALL:  # the value grew in between: ask again
+            check(status)
+    fail(E_INTERNAL, "a value kept changing size while being read")
+
+
+def get_bytes(getter, *args):
+    """Bytes through a getter with lfd 1.2's buffer protocol (no NUL)."""
+    size = ctypes.c_size_t(0)
+    check(getter(*args, None, 0, ctypes.byref(size)))
+    buf = ctypes.create_string_buffer(max(size.value, 1))
+    check(getter(*args, buf, size.value, ctypes.byref(size)))
+    return buf.raw[:size.value]
+
+
+def list_items(read):
+    """Every item of a list in lfd 1.2's list protocol: read(index) returns
+    (status, item); the list ends at LFD_LIST_END."""
+    items = []
+    while True:
+        status, item = read(len(items))
+        if status == LIST_END:
+            return items
         check(status)
-    fail(E_INTERNAL, "value of %r changed size while being read" % key)
+        items.append(item)
+
+
+def list_strings(getter, *args):
+    """Every string of a getter(*args, index, buf, capacity, length_out) in
+    lfd 1.2's list protocol (keys, env specs, algorithm names)."""
+    def read(index):
+        size = ctypes.c_size_t(0)
+        status = getter(*args, index, None, 0, ctypes.byref(size))
+        if status != OK:
+            return status, None
+        return OK, get_string(lambda *a: getter(*args, index, *a))
+    return list_items(read)
+
+
+def list_fields(getter, handle):
+    """Named observation fields through lfd_env_field_at /
+    lfd_dataset_field_at, as (name, offset, size) tuples."""
+    def read(index):
+        length, offset, size = ctypes.c_size_t(), ctypes.c_uint32(), ctypes.c_uint32()
+        status = getter(handle, index, None, 0, ctypes.byref(length), ctypes.byref(offset),
+                        ctypes.byref(size))
+        if status != OK:
+            return status, None
+        name = ctypes.create_string_buffer(length.value + 1)
+        check(getter(handle, index, name, length.value + 1, None, None, None))
+        return OK, (name.value.decode(), offset.value, size.value)
+    return list_items(read)
+
+
+def list_structs(getter, handle, struct_type):
+    """Every output struct of a getter(handle, index, out) in lfd 1.2's list
+    protocol (quality levels, episodes)."""
+    def read(index):
+        out = struct_type()
+        return getter(handle, index, ctypes.byref(out)), out
+    return list_items(read)

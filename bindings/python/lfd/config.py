@@ -38,12 +38,12 @@ class Config(Handle):
 
     def get(self, key, default=None):
         """The value of key as a str, or default if it is not set."""
-        value = N.get_string(N.lib.lfd_config_get, self._h, key)
+        value = N.get_string(N.lib.lfd_config_value, self._h, N.encode(key, "key"), absent_ok=True)
         return default if value is None else value
 
     def keys(self):
         """The keys set, in ascending byte order."""
-        return N.list_keys(N.lib.lfd_config_key, self._h)
+        return N.list_strings(N.lib.lfd_config_key_at, self._h)
 
     def parse(self, text):
         """Sets every pair of "key=value;key2=value2" (all or nothing)."""

@@ -96,7 +96,7 @@ class Dataset(Handle):
     @property
     def env_spec(self):
         """The env spec the episodes were recorded on ("" = unknown)."""
-        return N.get_string(N.lib.lfd_dataset_env_spec, self._h, None)
+        return N.get_string(N.lib.lfd_dataset_env_spec, self._h)
 
     @env_spec.setter
     def env_spec(self, spec):
@@ -111,16 +111,16 @@ class Dataset(Handle):
                                                N.encode(str(value), "value")))
 
     def get_metadata(self, key, default=None):
-        value = N.get_string(N.lib.lfd_dataset_get_metadata, self._h, key)
+        value = N.get_string(N.lib.lfd_dataset_metadata, self._h, N.encode(key, "key"), absent_ok=True)
         return default if value is None else value
 
     def metadata(self):
         """Every metadata key/value, as a dict."""
-        return {k: self.get_metadata(k) for k in N.list_keys(N.lib.lfd_dataset_metadata_key, self._h)}
+        return {k: self.get_metadata(k) for k in N.list_strings(N.lib.lfd_dataset_metadata_key_at, self._h)}
 
     def fields(self):
         """Named observation fields as (name, offset, size) tuples."""
-        return N.read_fields(N.lib.lfd_dataset_field, self._h, self.info().num_fields)
+        return N.list_fields(N.lib.lfd_dataset_field_at, self._h)
 
     def begin_episode(self, quality_level=0):
         """Opens an episode (quality 0 = best, larger = worse, -1 unknown)."""
@@ -160,16 +160,16 @@ class Dataset(Handle):
 
     def levels(self):
         """LevelInfo of each quality level present, ascending (-1 first)."""
-        result = []
-        for i in range(self.info().num_levels):
-            out = N.LevelInfoStruct()
-            N.check(N.lib.lfd_dataset_level_info(self._h, i, ctypes.byref(out)))
-            result.append(_from_struct(LevelInfo, out))
-        return result
+        return [_from_struct(LevelInfo, s) for s in
+                N.list_structs(N.lib.lfd_dataset_level_at, self._h, N.LevelInfoStruct)]
 
     def episode_info(self, index):
         out = N.EpisodeInfoStruct()
-        N.check(N.lib.lfd_dataset_episode_info(self._h, index, ctypes.byref(out)))
+        status = N.lib.lfd_dataset_episode_at(self._h, index, ctypes.byref(out))
+        if status == N.LIST_END:
+            N.fail(N.E_INVALID_ARGUMENT, "episode index %d is past the last of %d episodes" %
+                   (index, self.info().episodes))
+        N.check(status)
         return _from_struct(EpisodeInfo, out)
 
     def episode(self, index):

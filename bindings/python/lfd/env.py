@@ -34,20 +34,12 @@ def envs():
     """Specs of every task lfd can create: the built-in ones, then those of
     each adapter library found, e.g. ["builtin:point_reach", ...,
     "mujoco:hopper", ...]."""
-    text = N.get_string(N.lib.lfd_env_list, None, None) or ""
-    return [name for name in text.split(",") if name]
+    return N.list_strings(N.lib.lfd_env_spec_at)
 
 
 def describe(spec):
     """The options of a task as one line: "key=default (a|b): meaning; ..."."""
-    key = N.encode(spec, "spec")
-    size = ctypes.c_size_t(0)
-    status = N.lib.lfd_env_describe(key, None, 0, ctypes.byref(size))
-    if status not in (N.OK, N.E_INVALID_ARGUMENT):
-        N.check(status)
-    buf = ctypes.create_string_buffer(size.value + 1)
-    N.check(N.lib.lfd_env_describe(key, buf, size.value + 1, ctypes.byref(size)))
-    return buf.value.decode("utf-8", "replace")
+    return N.get_string(N.lib.lfd_env_description, N.encode(spec, "spec"))
 
 
 class Env(Handle):
@@ -203,7 +195,7 @@ class Env(Handle):
 
     def fields(self):
         """Named observation fields as (name, offset, size) tuples."""
-        return N.read_fields(N.lib.lfd_env_field, self._h, self.info().num_fields)
+        return N.list_fields(N.lib.lfd_env_field_at, self._h)
 
     def expert_act(self, obs):
         """The scripted expert's noise-free action for obs."""

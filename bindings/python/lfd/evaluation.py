@@ -15,11 +15,13 @@ def evaluate(policy, env, episodes=10, seed=0, progress=None):
     progress(p) as for Learner.train (units: episodes)."""
     out = N.EvalResultStruct()
     adapter = ProgressAdapter(progress)
-    if progress is None:
-        status = N.lib.lfd_evaluate(policy._h, env._h, episodes, seed, ctypes.byref(out))
-    else:
-        status = N.lib.lfd_evaluate_with_progress(policy._h, env._h, episodes, seed,
-                                                  ctypes.byref(out), adapter.c_fn, None)
+    options = N.EvalOptionsStruct()
+    N.check(N.lib.lfd_eval_options_init(ctypes.byref(options), ctypes.sizeof(options)))
+    options.episodes = episodes
+    options.seed = seed
+    if progress is not None:
+        options.progress = adapter.c_fn
+    status = N.lib.lfd_eval(policy._h, env._h, ctypes.byref(options), ctypes.byref(out))
     adapter.reraise()
     check_with_callbacks(status, env)
     return _from_struct(EvalResult, out)
@@ -37,6 +39,7 @@ def record(env, dataset=None, *, episodes=10, seed=0, quality_level=0, noise=0.0
     if dataset is None:
         dataset = Dataset.for_env(env)
     options = N.RecordOptionsStruct()
+    N.check(N.lib.lfd_record_options_init(ctypes.byref(options), ctypes.sizeof(options)))
     options.episodes = episodes
     options.seed = seed
     options.quality_level = quality_level

@@ -14,8 +14,7 @@ from .policy import Policy
 
 def learners():
     """Names of the algorithms this library registers, e.g. ["bc"]."""
-    text = N.get_string(N.lib.lfd_learner_list, None, None) or ""
-    return [name for name in text.split(",") if name]
+    return N.list_strings(N.lib.lfd_learner_algorithm_at)
 
 
 class Learner(Handle):

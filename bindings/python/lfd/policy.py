@@ -45,14 +45,7 @@ class Policy(Handle):
 
     def save_memory(self):
         """The whole .lfdp image as bytes."""
-        size = ctypes.c_size_t(0)
-        probe = ctypes.create_string_buffer(1)
-        status = N.lib.lfd_policy_save_memory(self._h, probe, 0, ctypes.byref(size))
-        if status not in (N.OK, N.E_INVALID_ARGUMENT) or size.value == 0:
-            N.check(status)
-        buf = ctypes.create_string_buffer(size.value)
-        N.check(N.lib.lfd_policy_save_memory(self._h, buf, size.value, ctypes.byref(size)))
-        return buf.raw[:size.value]
+        return N.get_bytes(N.lib.lfd_policy_serialize, self._h)
 
     def act(self, obs):
         """The action for one observation (act_dim values; for a discrete
@@ -78,12 +71,12 @@ class Policy(Handle):
 
     def get_metadata(self, key, default=None):
         """A metadata value ("config", "dataset_digest", "sdk_version", ...)."""
-        value = N.get_string(N.lib.lfd_policy_get_metadata, self._h, key)
+        value = N.get_string(N.lib.lfd_policy_metadata, self._h, N.encode(key, "key"), absent_ok=True)
         return default if value is None else value
 
     def metadata(self):
         """Every metadata key/value of the snapshot, as a dict."""
-        return {k: self.get_metadata(k) for k in N.list_keys(N.lib.lfd_policy_metadata_key, self._h)}
+        return {k: self.get_metadata(k) for k in N.list_strings(N.lib.lfd_policy_metadata_key_at, self._h)}
 
     def __repr__(self):
         if self.closed:
