@@ -93,7 +93,10 @@ function(lfd_area name)
   # bit-identical run to run (their loops peel to alignment).
   target_compile_definitions(${name} PUBLIC LFD_BUILDING_LIBRARY EIGEN_MAX_ALIGN_BYTES=64
     $<$<NOT:$<CONFIG:Debug>>:EIGEN_NO_DEBUG>)
-  target_compile_options(${name} PRIVATE ${LFD_WARNINGS})
+  # One section per function and object, so that each shared library keeps
+  # only what its exports reach (--gc-sections): liblfd_runtime.so links the
+  # same static libraries and keeps the policy runtime alone.
+  target_compile_options(${name} PRIVATE ${LFD_WARNINGS} -ffunction-sections -fdata-sections)
   set_target_properties(${name} PROPERTIES
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 endfunction()
@@ -124,7 +127,28 @@ set_target_properties(lfd PROPERTIES
 add_dependencies(lfd lfd_schemas)
 target_link_options(lfd PRIVATE
   -Wl,--version-script=${CMAKE_SOURCE_DIR}/sdk/capi/liblfd.map -Wl,--no-undefined
-  -Wl,-z,defs)
+  -Wl,-z,defs -Wl,--gc-sections)
+
+# ---- liblfd_runtime.so: the policy calls only (lfd.h, "The policy runtime"),
+# for hosts that run policies and nothing else: sdk/policy and what it needs,
+# no learners, datasets or envs.
+set(LFD_RUNTIME_SOURCES sdk/capi/api_policy.cc sdk/capi/api_errors.cc sdk/capi/version.cc
+  sdk/capi/boundary.cc sdk/capi/handle_registry.cc)
+add_library(lfd_runtime SHARED ${LFD_RUNTIME_SOURCES})
+target_include_directories(lfd_runtime
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_SOURCE_DIR}/sdk ${LFD_GEN_DIR})
+target_link_libraries(lfd_runtime PRIVATE lfd_policy)
+target_compile_options(lfd_runtime PRIVATE ${LFD_WARNINGS} -ffunction-sections -fdata-sections)
+set_target_properties(lfd_runtime PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
+  LINK_DEPENDS ${CMAKE_SOURCE_DIR}/sdk/capi/liblfd_runtime.map)
+add_dependencies(lfd_runtime lfd_schemas)
+target_link_options(lfd_runtime PRIVATE
+  -Wl,--version-script=${CMAKE_SOURCE_DIR}/sdk/capi/liblfd_runtime.map -Wl,--no-undefined
+  -Wl,-z,defs -Wl,--gc-sections)
 
 # ---- The lfd command-line tool: a host like any other (public header only).
 file(GLOB LFD_CLI_SOURCES CONFIGURE_DEPENDS sdk/cli/*.cc)
@@ -152,7 +176,7 @@ if(LFD_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-install(TARGETS lfd lfd_cli)
+install(TARGETS lfd lfd_runtime lfd_cli)
 install(DIRECTORY experts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lfd/experts
   FILES_MATCHING PATTERN "*.lfdp")
 install(DIRECTORY include/lfd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

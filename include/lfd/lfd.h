@@ -881,6 +881,19 @@ LFD_API lfd_status lfd_learner_destroy(lfd_learner* learner);
 /* Policies                                                                 */
 /* ------------------------------------------------------------------------ */
 
+/* The policy runtime. Hosts that only run trained policies may link
+ * liblfd_runtime.so (SONAME liblfd_runtime.so.1) instead of liblfd.so: it has
+ * no learners, datasets or environments, and serves exactly these calls of
+ * this header, with the same behaviour and the same actions bit for bit:
+ *   runtime: lfd_version lfd_abi_version lfd_status_name lfd_last_error
+ *   runtime: lfd_set_error lfd_set_log_callback
+ *   runtime: lfd_policy_load lfd_policy_load_memory lfd_policy_act
+ *   runtime: lfd_policy_act_batch lfd_policy_info lfd_policy_get_metadata
+ *   runtime: lfd_policy_metadata_key lfd_policy_metadata
+ *   runtime: lfd_policy_metadata_key_at lfd_policy_destroy
+ * It has no function table (lfd_get_api): a dlopen host resolves these by
+ * name with dlsym. Since lfd 1.2. */
+
 #define LFD_ACT_MEAN 0      /* deterministic network output (clipped to bounds) */
 #define LFD_ACT_ARGMAX 1    /* index of the largest logit */
 #define LFD_ACT_PROCEDURE 2 /* a named procedure (e.g. value-guided shooting) */
@@ -927,7 +940,9 @@ LFD_API lfd_status lfd_policy_act(const lfd_policy* policy, const float* obs,
                                   float* act_out);
 
 /** Actions for n observations stored row after row (n*obs_dim floats in,
- *  n*act_dim out). Thread-safe on one policy. Errors: as lfd_policy_act. */
+ *  n*act_dim out). Batched arithmetic: an action may differ from
+ *  lfd_policy_act's for the same observation in the last bits (it is the same
+ *  from call to call). Thread-safe on one policy. Errors: as lfd_policy_act. */
 LFD_API lfd_status lfd_policy_act_batch(const lfd_policy* policy, uint32_t n,
                                         const float* obs, float* act_out);
 

@@ -1,31 +1,11 @@
-// lfd_config_* and the log callback.
+// lfd_config_*.
 #include "capi/boundary.h"
 #include "core/config.h"
 
 using namespace lfd;
 using namespace lfd::capi;
 
-namespace lfd::capi {
-lfd_status set_log_callback(lfd_log_fn fn, int32_t max_level, void* user) noexcept;
-const char* last_error() noexcept;
-}  // namespace lfd::capi
-
 extern "C" {
-
-LFD_API const char* lfd_last_error(void) { return lfd::capi::last_error(); }
-
-LFD_API lfd_status lfd_set_error(lfd_status status, const char* message) {
-  return set_error(status, message != nullptr ? message : lfd_status_name(status));
-}
-
-LFD_API lfd_status lfd_set_log_callback(lfd_log_fn fn, int32_t max_level, void* user) {
-  return guard("lfd_set_log_callback", [&] {
-    if (max_level < LFD_LOG_ERROR || max_level > LFD_LOG_DEBUG)
-      fail(LFD_E_INVALID_ARGUMENT, "max_level is %d; expected LFD_LOG_ERROR..LFD_LOG_DEBUG (0..3)",
-           max_level);
-    lfd::capi::set_log_callback(fn, max_level, user);
-  });
-}
 
 LFD_API lfd_status lfd_config_create(lfd_config** out) {
   return guard("lfd_config_create", [&] {

@@ -6,10 +6,6 @@
 using namespace lfd;
 using namespace lfd::capi;
 
-namespace lfd::capi {
-lfd_policy* wrap_policy(PolicySnapshot snap);
-}
-
 namespace {
 
 Handle<LearnerObject> learner_rw(lfd_learner* l) {

@@ -1,6 +1,6 @@
-// lfd_policy_*.
-#include "capi/objects.h"
-#include "learners/learner_registry.h"
+// lfd_policy_*: needs only sdk/policy and sdk/data, and is all of
+// liblfd_runtime's policy calls.
+#include "capi/policy_object.h"
 #include "data/policy_io.h"
 
 using namespace lfd;
@@ -8,9 +8,6 @@ using namespace lfd::capi;
 
 namespace lfd::capi {
 lfd_policy* wrap_policy(PolicySnapshot snap) {
-  // The learners register their action procedures (e.g. VINS's shooting)
-  // with the registry; a host may load a policy before touching a learner.
-  learner_registry();
   std::unique_ptr<PolicyObject> o(new PolicyObject{std::make_unique<Policy>(std::move(snap))});
   lfd_policy* h = reinterpret_cast<lfd_policy*>(register_typed(Kind::kPolicy, o.get()));
   o.release();

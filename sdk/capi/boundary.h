@@ -25,6 +25,9 @@ lfd_status set_error(lfd_status code, const char* message) noexcept;
 void clear_error() noexcept;
 // Logs through the host's callback, if any.
 void log(int32_t level, const std::string& message) noexcept;
+// The state behind lfd_last_error and lfd_set_log_callback.
+const char* last_error() noexcept;
+lfd_status set_log_callback(lfd_log_fn fn, int32_t max_level, void* user) noexcept;
 
 template <typename F>
 lfd_status guard(const char* fn, F&& body) noexcept {

@@ -8,8 +8,8 @@
 #include "core/config.h"
 #include "data/dataset.h"
 #include "env/env.h"
+#include "capi/policy_object.h"
 #include "learners/learner.h"
-#include "policy/policy.h"
 
 namespace lfd::capi {
 
@@ -19,9 +19,6 @@ struct EnvObject {
 struct LearnerObject {
   std::unique_ptr<Learner> learner;
   uintptr_t env_handle = 0;  // the env given to set_env (not owned)
-};
-struct PolicyObject {
-  std::unique_ptr<const Policy> policy;
 };
 
 // An env's lfd_env_info (lfd_env_info, lfd_vec_env_info).

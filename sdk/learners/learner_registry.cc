@@ -14,8 +14,6 @@
 namespace lfd {
 
 const std::vector<LearnerInfo>& learner_registry() {
-  static const bool vins_procedure = (register_vins_shoot(), true);  // for "vins" snapshots
-  (void)vins_procedure;
   static const std::vector<LearnerInfo> registry = {
       {"bc", "behavior cloning (MSE, Gaussian NLL, or cross-entropy), optionally level-weighted",
        [](const Config& c) { return std::unique_ptr<Learner>(new BcLearner(c)); }},

@@ -5,18 +5,10 @@
 #include <mutex>
 
 #include "core/error.h"
+#include "policy/act_procedures.h"
 
 namespace lfd {
 namespace {
-
-std::mutex& procedures_mutex() {
-  static std::mutex m;
-  return m;
-}
-std::map<std::string, ActProcedureFactory>& procedures() {
-  static std::map<std::string, ActProcedureFactory> p;
-  return p;
-}
 
 // Per-thread scratch shared by all policies: grows, never shrinks. An Eigen
 // vector, so it is 64-byte aligned like every other nn buffer (results of the
@@ -28,11 +20,6 @@ float* thread_scratch(size_t n) {
 }
 
 }  // namespace
-
-void register_act_procedure(const std::string& name, ActProcedureFactory factory) {
-  std::lock_guard<std::mutex> lock(procedures_mutex());
-  procedures()[name] = std::move(factory);
-}
 
 Policy::Policy(PolicySnapshot snapshot) : snap_(std::move(snapshot)) {
   snap_.validate();
@@ -49,16 +36,14 @@ Policy::Policy(PolicySnapshot snapshot) : snap_(std::move(snapshot)) {
   // scratch: normalized obs | pi output | base action | network scratch
   scratch_floats_ = snap_.obs_dim + pi_->output_dim() + act_dim() + widest;
   if (snap_.act_kind == LFD_ACT_PROCEDURE) {
-    ActProcedureFactory factory;
-    {
-      std::lock_guard<std::mutex> lock(procedures_mutex());
-      auto it = procedures().find(snap_.procedure);
-      if (it != procedures().end()) factory = it->second;
+    const ActProcedureEntry* entry = find_act_procedure(snap_.procedure);
+    if (!entry) {
+      std::string known;
+      for (const std::string& n : act_procedure_names()) known += (known.empty() ? "" : ", ") + n;
+      fail(LFD_E_FORMAT, "policy uses action procedure '%s', which this build does not have "
+           "(it has: %s)", snap_.procedure.c_str(), known.c_str());
     }
-    if (!factory)
-      fail(LFD_E_FORMAT, "policy uses action procedure '%s', which this build does not have",
-           snap_.procedure.c_str());
-    procedure_ = factory(snap_, *this);
+    procedure_ = entry->make(snap_, *this);
   }
 }
 

@@ -18,7 +18,8 @@ namespace lfd {
 class Policy;
 
 // A named action-selection procedure (LFD_ACT_PROCEDURE), e.g. VINS's
-// value-guided shooting. Built once per policy from its snapshot.
+// value-guided shooting. Built once per policy from its snapshot; the known
+// ones are the fixed table of policy/act_procedures.h.
 class ActProcedure {
  public:
   virtual ~ActProcedure() = default;
@@ -27,10 +28,6 @@ class ActProcedure {
   virtual void act(const Policy& policy, const float* obs, const float* obs_norm,
                    const float* base, float* act) const = 0;
 };
-using ActProcedureFactory =
-    std::function<std::unique_ptr<ActProcedure>(const PolicySnapshot&, const Policy&)>;
-// Learners register their procedures here (once, at registry setup).
-void register_act_procedure(const std::string& name, ActProcedureFactory factory);
 
 class Policy {
  public:

@@ -63,6 +63,20 @@ lfd_abi_test(abi.exports ${LFD_PYTHON3} ${LFD_ABI_DIR}/check_exports.py
   --header ${CMAKE_SOURCE_DIR}/include/lfd/lfd.h --objects ${CMAKE_BINARY_DIR}/CMakeFiles
   --build-type "$<CONFIG>")
 
+# ---- liblfd_runtime.so: exactly the header's runtime calls; SONAME; no exit/abort/printing.
+lfd_abi_test(abi.runtime_exports ${LFD_PYTHON3} ${LFD_ABI_DIR}/check_exports.py --runtime
+  --lib $<TARGET_FILE:lfd_runtime> --manifest ${LFD_ABI_DIR}/liblfd_runtime.symbols
+  --header ${CMAKE_SOURCE_DIR}/include/lfd/lfd.h --objects ${CMAKE_BINARY_DIR}/CMakeFiles
+  --build-type "$<CONFIG>")
+
+# ---- The same policies act bit for bit alike through liblfd and liblfd_runtime.
+add_executable(abi_runtime_test runtime_test.c)
+target_include_directories(abi_runtime_test PRIVATE ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(abi_runtime_test PRIVATE ${CMAKE_DL_LIBS} m)
+add_dependencies(abi_runtime_test lfd lfd_runtime)
+lfd_abi_test(abi.runtime_acts_as_liblfd abi_runtime_test $<TARGET_FILE:lfd>
+  $<TARGET_FILE:lfd_runtime>)
+
 # ---- abidiff against the released baselines (1.0, 1.1) and the current one:
 # additions only (new functions, members appended to versioned structs).
 if(LFD_ABIDIFF)

@@ -13,7 +13,10 @@ Checks, against a built library:
      host's stdout/stderr (exit, abort, __assert_fail, printf, puts, stdout, std::cerr...).
 
 Usage: check_exports.py --lib LIB --manifest FILE --header lfd.h [--objects DIR]
-                        [--build-type CMAKE_BUILD_TYPE]
+                        [--build-type CMAKE_BUILD_TYPE] [--runtime]
+  --runtime: LIB is liblfd_runtime.so: its SONAME is liblfd_runtime.so.<major>, it
+             exports exactly the manifest (the header's runtime calls), each declared in
+             lfd.h, and has no function table (checks 3 and 3b become "a subset of lfd.h").
   --objects: a build directory searched, when a forbidden symbol is found, for the object
              files that reference it (to tell where it comes from).
   --build-type Debug: a Debug build (no NDEBUG): assert()'s __assert_fail, which
@@ -154,13 +157,15 @@ def main():
     ap.add_argument("--header", required=True)
     ap.add_argument("--objects", default=None)
     ap.add_argument("--build-type", default="")
+    ap.add_argument("--runtime", action="store_true")
     args = ap.parse_args()
     args.debug_build = args.build_type == "Debug"
 
     problems = []
 
     # 1. SONAME
-    expected_soname = "liblfd.so.%d" % major_of(args.header)
+    expected_soname = "liblfd%s.so.%d" % ("_runtime" if args.runtime else "",
+                                          major_of(args.header))
     dyn = run(["readelf", "-d", args.lib])
     m = re.search(r"\(SONAME\)\s+Library soname: \[([^\]]+)\]", dyn)
     soname = m.group(1) if m else None
@@ -219,7 +224,7 @@ def main():
 
     # 3. exports vs header
     declared = set(header_functions(args.header))
-    for n in sorted(declared - set(exports)):
+    for n in sorted(declared - set(exports)) if not args.runtime else []:
         problems.append("declared LFD_API in lfd.h but not exported: %s" % n)
     for n in sorted(set(exports) - declared - set(leaks)):
         problems.append("exported but not declared in lfd.h: %s" % n)
@@ -228,6 +233,9 @@ def main():
     # 3b. the function table covers every public call (DESIGN: "every public call, in a
     # fixed order"), and each slot names a declared function.
     slots = table_slots(args.header)
+    if args.runtime:
+        slots = []  # liblfd_runtime has no table; its calls are resolved by name
+        declared = set()
     for n in sorted(set(experimental) & set(slots)):
         problems.append("%s is experimental but has a slot in lfd_api" % n)
     for n in sorted(declared - set(slots) - {"lfd_get_api"} - set(experimental)):
@@ -237,7 +245,8 @@ def main():
         problems.append("lfd_api slot for %s, which lfd.h does not declare" % n)
     if len(slots) != len(set(slots)):
         problems.append("lfd_api has duplicate slots")
-    print("info: lfd_api has %d slots" % len(slots))
+    if not args.runtime:
+        print("info: lfd_api has %d slots" % len(slots))
 
     # 4. forbidden undefined symbols
     undefined = dynamic_symbols(args.lib, "undefined")

@@ -421,7 +421,6 @@ TrainReport VinsLearner::iterate(uint64_t budget_left, ProgressReporter& progres
 PolicySnapshot VinsLearner::export_policy() const {
   if (!prepared_ || steps_ == 0)
     fail(LFD_E_STATE, "%s has not been trained yet; call lfd_learner_train first", kOwner);
-  register_vins_shoot();
   PolicySnapshot s = bc_->export_policy();  // "pi" with its normalizer
   s.algorithm = kAlgo;
   s.networks.push_back(acting_value().to_data("value"));

@@ -15,7 +15,7 @@
 #include "data/transitions.h"
 #include "learners/bc/bc.h"
 #include "learners/learner.h"
-#include "learners/vins/vins_shoot.h"
+#include "policy/vins_shoot.h"
 #include "nn/adam.h"
 #include "nn/mlp.h"
 #include "policy/policy.h"

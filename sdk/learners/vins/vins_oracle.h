@@ -9,7 +9,7 @@
 
 #include "core/rng.h"
 #include "env/env.h"
-#include "learners/vins/vins_shoot.h"
+#include "policy/vins_shoot.h"
 #include "nn/mlp.h"
 
 namespace lfd {

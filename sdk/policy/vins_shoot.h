@@ -7,11 +7,12 @@
 // coordinates; the model predicts the change of its coordinates. The
 // candidate noise is drawn from an Rng seeded with a hash of the snapshot's
 // seed and the observation's bytes, so one observation always gets one action.
-#ifndef LFD_SDK_LEARNERS_VINS_VINS_SHOOT_H_
-#define LFD_SDK_LEARNERS_VINS_VINS_SHOOT_H_
+#ifndef LFD_SDK_POLICY_VINS_SHOOT_H_
+#define LFD_SDK_POLICY_VINS_SHOOT_H_
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -55,10 +56,13 @@ Rng vins_obs_rng(uint64_t seed, const float* obs, uint32_t obs_dim);
 void vins_candidate(const VinsShootParams& p, const ActionSpace& as, const float* base, Rng& rng,
                     float* out);
 
-// Registers the "vins_shoot" ActProcedure with the policy runtime; safe to
-// call any number of times (the first call registers).
-void register_vins_shoot();
+class ActProcedure;
+class Policy;
+struct PolicySnapshot;
+// The "vins_shoot" ActProcedure of a snapshot (its entry in
+// policy/act_procedures.cc); LFD_E_FORMAT for bad parameters or networks.
+std::unique_ptr<ActProcedure> make_vins_shoot(const PolicySnapshot& snap, const Policy& policy);
 
 }  // namespace lfd
 
-#endif  // LFD_SDK_LEARNERS_VINS_VINS_SHOOT_H_
+#endif  // LFD_SDK_POLICY_VINS_SHOOT_H_

@@ -1,4 +1,4 @@
-#include "learners/vins/vins_shoot.h"
+#include "policy/vins_shoot.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,6 @@
-#include "learners/vins/vins_shoot.h"
+#include "policy/vins_shoot.h"
 
 #include <cmath>
-#include <mutex>
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -137,13 +136,8 @@ void vins_shoot(const VinsShootParams& p, const nn::Mlp& value, const nn::Mlp& m
   for (Eigen::Index d = 0; d < m; ++d) act[d] = xm(dm + d, best);
 }
 
-void register_vins_shoot() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    register_act_procedure(kVinsShootProcedure, [](const PolicySnapshot& s, const Policy& p) {
-      return std::unique_ptr<ActProcedure>(new VinsShoot(s, p));
-    });
-  });
+std::unique_ptr<ActProcedure> make_vins_shoot(const PolicySnapshot& snap, const Policy& policy) {
+  return std::unique_ptr<ActProcedure>(new VinsShoot(snap, policy));
 }
 
 }  // namespace lfd
