@@ -15,17 +15,13 @@
 
 #include "adapter_options.h"
 #include "adapter_rng.h"
+#include "bench_main.h"
 #include "lfd/lfd.h"
 #include "bt_tasks.h"
 
 namespace {
 
-void check(lfd_status s, const char* what) {
-  if (s != LFD_OK) {
-    std::fprintf(stderr, "%s: %s: %s\n", what, lfd_status_name(s), lfd_last_error());
-    std::exit(1);
-  }
-}
+using lfd::cpp::check;
 
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -117,7 +113,7 @@ Result run(const std::string& task, int steps, int rounds) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   // Short rounds, many of them, lfd and raw alternating: on a shared
   // machine the median of the per-round ratios is the steadier number.
   int steps = 5000, rounds = 21;

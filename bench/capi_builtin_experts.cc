@@ -5,16 +5,12 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "bench_main.h"
 #include "lfd/lfd.h"
 
-static void check(lfd_status s, const char* what) {
-  if (s != LFD_OK) {
-    std::fprintf(stderr, "%s: %s: %s\n", what, lfd_status_name(s), lfd_last_error());
-    std::exit(1);
-  }
-}
+using lfd::cpp::check;
 
-int main() {
+int bench_main(int, char**) {
   const char* envs[] = {"builtin:point_reach", "builtin:mountain_car",
                         "builtin:mountain_car?actions=continuous", "builtin:pendulum"};
   const float noises[] = {0.0f, 0.1f, 0.3f, 0.5f, 1.0f};

@@ -19,17 +19,12 @@
 #include <sys/stat.h>
 #include <vector>
 
+#include "bench_main.h"
 #include "lfd/lfd.h"
 
 namespace {
 
-[[noreturn]] void die(const char* what) {
-  std::fprintf(stderr, "capi_offline_bench: %s: %s\n", what, lfd_last_error());
-  std::exit(1);
-}
-void check(lfd_status s, const char* what) {
-  if (s != LFD_OK) die(what);
-}
+using lfd::cpp::check;
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
                "capi_offline_bench: %s\nusage: capi_offline_bench --algo NAME --demos FILE "
@@ -53,7 +48,7 @@ std::string json_escape(const std::string& s) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   std::string algo, demos, env_spec, label, checkpoint, out;
   uint32_t episodes = 20;
   uint64_t eval_seed = 1000000, every = 0;

@@ -10,16 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "bench_main.h"
 #include "lfd/lfd.h"
 
 namespace {
 
-void check(lfd_status s, const char* what) {
-  if (s != LFD_OK) {
-    std::fprintf(stderr, "%s: %s: %s\n", what, lfd_status_name(s), lfd_last_error());
-    std::exit(1);
-  }
-}
+using lfd::cpp::check;
 
 // A 11 -> 64 -> 64 -> 3 tanh policy with a normalizer, made through the API.
 lfd_policy* make_policy(uint32_t obs_dim, uint32_t act_dim, const char* hidden) {
@@ -72,7 +68,7 @@ long rss_kib() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   double seconds = 1.0;
   for (int i = 1; i + 1 < argc; ++i)
     if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);

@@ -17,19 +17,14 @@
 #include <string>
 #include <vector>
 
+#include "bench_main.h"
 #include "lfd/lfd.h"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-void check(lfd_status s, const char* what) {
-  if (s != LFD_OK) {
-    std::fprintf(stderr, "capi_ppo_bench: %s: %s: %s\n", what, lfd_status_name(s),
-                 lfd_last_error());
-    std::exit(1);
-  }
-}
+using lfd::cpp::check;
 
 struct Timed {
   lfd_env* inner = nullptr;
@@ -65,7 +60,7 @@ int32_t timed_set_state(const double* state, float* obs, void* user) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   std::string spec = "mujoco:hopper", label = "ppo", algo = "ppo";
   uint64_t seed = 0;
   uint32_t eval_episodes = 10;

@@ -12,17 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "bench_main.h"
 #include "lfd/lfd.h"
 
 namespace {
 
-void check(lfd_status s, const char* what) {
-  if (s != LFD_OK) {
-    std::fprintf(stderr, "capi_task_stats: %s: %s: %s\n", what, lfd_status_name(s),
-                 lfd_last_error());
-    std::exit(1);
-  }
-}
+using lfd::cpp::check;
 
 struct Stats {
   double mean = 0, std = 0, min = 0, max = 0, length = 0, success = 0;
@@ -82,7 +77,7 @@ std::vector<std::string> split(const std::string& text) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   uint32_t episodes = 50;
   std::vector<std::string> prefixes;
   for (int i = 1; i < argc; ++i) {

@@ -10,17 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "bench_main.h"
 #include "lfd/lfd.h"
 
 namespace {
 
-void check(lfd_status s, const char* what) {
-  if (s != LFD_OK) {
-    std::fprintf(stderr, "capi_vec_env_bench: %s: %s: %s\n", what, lfd_status_name(s),
-                 lfd_last_error());
-    std::exit(1);
-  }
-}
+using lfd::cpp::check;
 
 // Env steps per second (env steps = vector steps x envs) over `seconds`.
 double rate(const char* spec, uint32_t n, uint32_t threads, double seconds) {
@@ -60,7 +55,7 @@ double rate(const char* spec, uint32_t n, uint32_t threads, double seconds) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   uint32_t n = 8;
   double seconds = 3.0;
   int rounds = 3;

@@ -36,7 +36,7 @@ lfd_status to_err(char* err, F&& body) noexcept {
     return LFD_OK;
   } catch (const AdapterError& e) {
     write_error(err, e.what());
-    return e.code();
+    return e.status();
   } catch (const std::bad_alloc&) {
     write_error(err, "out of memory");
     return LFD_E_OUT_OF_MEMORY;

@@ -26,10 +26,10 @@ lfd_status report_current_exception(const char* fn) noexcept {
     throw;
   } catch (const AdapterError& e) {
     try {
-      if (fn == nullptr || *fn == '\0') return lfd_set_error(e.code(), e.what());
-      return lfd_set_error(e.code(), (std::string(fn) + ": " + e.what()).c_str());
+      if (fn == nullptr || *fn == '\0') return lfd_set_error(e.status(), e.what());
+      return lfd_set_error(e.status(), (std::string(fn) + ": " + e.what()).c_str());
     } catch (...) {
-      return lfd_set_error(e.code(), e.what());
+      return lfd_set_error(e.status(), e.what());
     }
   } catch (const std::bad_alloc&) {
     return lfd_set_error(LFD_E_OUT_OF_MEMORY, "out of memory");

@@ -1,34 +1,9 @@
 #include "adapter_options.h"
 
-
 #include "adapter_error.h"
 #include "adapter_text.h"
 
 namespace lfd_adapter {
-
-namespace {
-
-// Reads a string out of an lfd call that follows lfd_config_get's
-// buffer convention.
-template <typename Call>
-std::string read_out(Call&& call) {
-  std::string buf(64, '\0');
-  for (;;) {
-    size_t len = 0;
-    const lfd_status rc = call(&buf[0], buf.size(), &len);
-    if (rc == LFD_OK) {
-      buf.resize(len);
-      return buf;
-    }
-    if (rc == LFD_E_INVALID_ARGUMENT && len + 1 > buf.size()) {
-      buf.assign(len + 1, '\0');
-      continue;
-    }
-    throw AdapterError(rc, lfd_last_error());
-  }
-}
-
-}  // namespace
 
 Options::Options(uint32_t n, const char* const* keys, const char* const* values) {
   for (uint32_t i = 0; i < n; ++i) {
@@ -41,18 +16,12 @@ Options::Options(uint32_t n, const char* const* keys, const char* const* values)
 Options Options::from_config(const lfd_config* cfg) {
   Options o;
   if (cfg == nullptr) return o;
-  for (uint32_t i = 0;; ++i) {
-    std::string key;
-    try {
-      key = read_out([&](char* b, size_t c, size_t* l) { return lfd_config_key(cfg, i, b, c, l); });
-    } catch (const AdapterError& e) {
-      if (e.code() == LFD_E_NOT_FOUND) break;
-      throw;
-    }
-    o.values_[key] = read_out([&](char* b, size_t c, size_t* l) {
-      return lfd_config_get(cfg, key.c_str(), b, c, l);
-    });
-  }
+  const std::vector<std::string> keys = lfd::cpp::read_list(
+      [&](uint32_t i, char* b, size_t c, size_t* l) { return lfd_config_key_at(cfg, i, b, c, l); });
+  for (const std::string& key : keys)
+    o.values_[key] = lfd::cpp::read_string([&](char* b, size_t c, size_t* l) {
+                       return lfd_config_value(cfg, key.c_str(), b, c, l);
+                     }).value_or("");
   return o;
 }
 

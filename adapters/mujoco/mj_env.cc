@@ -60,7 +60,7 @@ mjModel* load_embedded_model(const std::string& file) {
   try {
     return load_xml(file.c_str(), vfs.get());
   } catch (const lfd_adapter::AdapterError& err) {
-    throw lfd_adapter::AdapterError(err.code(),
+    throw lfd_adapter::AdapterError(err.status(),
                                     "embedded model '" + file + "': " + err.what());
   }
 }

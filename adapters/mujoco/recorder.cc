@@ -11,17 +11,12 @@
 
 namespace lfd_mujoco {
 
+using lfd_adapter::check;
 using lfd_adapter::raise;
 
 namespace {
 
 constexpr int kWatched[4] = {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC, mjWARN_BADCTRL};
-
-// A failed liblfd call becomes an AdapterError with liblfd's message.
-void check(lfd_status rc, const char* what) {
-  if (rc != LFD_OK)
-    throw lfd_adapter::AdapterError(rc, std::string(what) + ": " + lfd_last_error());
-}
 
 // Checked before the Mapping member is built from them.
 const char* checked_args(const mjModel* m, const mjData* d, const char* mapping) {

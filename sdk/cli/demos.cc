@@ -196,7 +196,7 @@ std::vector<LevelSummary> summarize(const lfd_dataset* ds) {
   std::map<int32_t, size_t> index;
   for (uint32_t i = 0; i < info.num_levels; ++i) {
     lfd_level_info li = LFD_LEVEL_INFO_INIT;
-    check(lfd_dataset_level_info(ds, i, &li));
+    check(lfd_dataset_level_at(ds, i, &li));
     LevelSummary& s = out[i];
     s.level = li.level;
     s.episodes = li.episodes;
@@ -211,7 +211,7 @@ std::vector<LevelSummary> summarize(const lfd_dataset* ds) {
   }
   for (uint64_t e = 0; e < info.episodes; ++e) {
     lfd_episode_info ei = LFD_EPISODE_INFO_INIT;
-    check(lfd_dataset_episode_info(ds, e, &ei));
+    check(lfd_dataset_episode_at(ds, e, &ei));
     auto it = index.find(ei.quality_level);
     if (it == index.end()) continue;
     LevelSummary& s = out[it->second];

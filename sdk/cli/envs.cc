@@ -10,12 +10,8 @@ namespace lfd::cli {
 
 namespace {
 
-// lfd_env_describe of a task: its options with defaults.
-std::string describe(const std::string& spec) {
-  return read_string([&](char* buf, size_t cap, size_t* len) {
-           return lfd_env_describe(spec.c_str(), buf, cap, len);
-         }, "the task description").value_or("");
-}
+// A task's options with defaults.
+std::string describe(const std::string& spec) { return lfd::cpp::describe_env(spec); }
 
 // The choices of the task's "reward" and "actions" options, from
 // a task description ("reward=dense (dense|sparse_progress): ...").
@@ -54,12 +50,9 @@ int run_envs(bool verbose) {
     Env env(raw);
     const struct lfd_env_info info = env_info(env.get());
     std::string fields;
-    for (uint32_t i = 0; i < info.num_fields; ++i) {
-      char name[LFD_NAME_MAX] = {0};
-      uint32_t offset = 0, size = 0;
-      check(lfd_env_field(env.get(), i, name, &offset, &size));
+    for (const lfd::cpp::Field& f : env.fields()) {
       if (!fields.empty()) fields += " ";
-      fields += format("%s[%u:%u]", name, offset, offset + size);
+      fields += format("%s[%u:%u]", f.name.c_str(), f.offset, f.offset + f.size);
     }
     std::string action = space_name(info.action_kind, info.act_dim, info.n_actions);
     if (info.action_kind == LFD_SPACE_BOX && info.has_bounds) {

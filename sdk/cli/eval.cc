@@ -16,8 +16,8 @@ int run_eval(const EvalOptions& o) {
   lfd_eval_result r = LFD_EVAL_RESULT_INIT;
   {
     ProgressPrinter progress("eval");
-    check(lfd_evaluate_with_progress(policy.get(), env.get(), o.episodes, o.seed, &r,
-                                     &ProgressPrinter::callback, &progress));
+    r = evaluate(policy.get(), env.get(), o.episodes, o.seed, &ProgressPrinter::callback,
+                 &progress);
     progress.complete();
   }
   const struct lfd_env_info ei = env_info(env.get());

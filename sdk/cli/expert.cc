@@ -140,8 +140,8 @@ int run_expert_train(const ExpertTrainOptions& o) {
   lfd_eval_result result = LFD_EVAL_RESULT_INIT;
   {
     ProgressPrinter eval_progress("eval");
-    check(lfd_evaluate_with_progress(policy.get(), env.get(), o.eval_episodes, 1000000, &result,
-                                     &ProgressPrinter::callback, &eval_progress));
+    result = evaluate(policy.get(), env.get(), o.eval_episodes, 1000000,
+                      &ProgressPrinter::callback, &eval_progress);
     eval_progress.complete();
   }
   std::printf("eval on %s, %u episodes: return %s, success %s, length %.1f\n",

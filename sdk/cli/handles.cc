@@ -4,11 +4,6 @@
 
 namespace lfd::cli {
 
-void check(lfd_status status) {
-  if (status == LFD_OK) return;
-  throw Failure(status, lfd_last_error());
-}
-
 Env make_env(const std::string& spec) {
   lfd_env* env = nullptr;
   check(lfd_env_create(spec.c_str(), nullptr, &env));
@@ -51,37 +46,28 @@ Policy load_policy(const std::string& path) {
   return Policy(policy);
 }
 
-std::optional<std::string> read_string(
-    const std::function<lfd_status(char*, size_t, size_t*)>& read, const std::string& what) {
-  std::vector<char> buf(256);
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    size_t length = 0;
-    const lfd_status status = read(buf.data(), buf.size(), &length);
-    if (status == LFD_OK) return std::string(buf.data(), length);
-    if (status == LFD_E_NOT_FOUND) return std::nullopt;
-    if (status == LFD_E_INVALID_ARGUMENT && length + 1 > buf.size()) {
-      buf.resize(length + 1);
-      continue;
-    }
-    check(status);
-  }
-  throw Failure(LFD_E_INTERNAL, what + " changed size while being read");
-}
-
 std::optional<std::string> dataset_metadata(const lfd_dataset* ds, const std::string& key) {
-  return read_string(
-      [&](char* buf, size_t cap, size_t* len) {
-        return lfd_dataset_get_metadata(ds, key.c_str(), buf, cap, len);
-      },
-      "metadata '" + key + "'");
+  return lfd::cpp::read_string([&](char* buf, size_t cap, size_t* len) {
+    return lfd_dataset_metadata(ds, key.c_str(), buf, cap, len);
+  });
 }
 
 std::optional<std::string> policy_metadata(const lfd_policy* policy, const std::string& key) {
-  return read_string(
-      [&](char* buf, size_t cap, size_t* len) {
-        return lfd_policy_get_metadata(policy, key.c_str(), buf, cap, len);
-      },
-      "metadata '" + key + "'");
+  return lfd::cpp::read_string([&](char* buf, size_t cap, size_t* len) {
+    return lfd_policy_metadata(policy, key.c_str(), buf, cap, len);
+  });
+}
+
+lfd_eval_result evaluate(const lfd_policy* policy, lfd_env* env, uint32_t episodes,
+                         uint64_t seed, lfd_progress_fn cb, void* user) {
+  lfd_eval_options o = LFD_EVAL_OPTIONS_INIT;
+  o.episodes = episodes;
+  o.seed = seed;
+  o.progress = cb;
+  o.user = user;
+  lfd_eval_result r = LFD_EVAL_RESULT_INIT;
+  check(lfd_eval(policy, env, &o, &r));
+  return r;
 }
 
 Config make_config(const std::vector<std::string>& items) {
@@ -111,12 +97,6 @@ std::vector<std::string> split(const std::string& text, char sep) {
   return parts;
 }
 
-std::vector<std::string> task_specs() {
-  return split(
-      read_string([](char* buf, size_t cap, size_t* len) { return lfd_env_list(buf, cap, len); },
-                  "the task list")
-          .value_or(""),
-      ',');
-}
+std::vector<std::string> task_specs() { return lfd::cpp::env_specs(); }
 
 }  // namespace lfd::cli

@@ -12,19 +12,12 @@ namespace lfd::cli {
 
 namespace {
 
-// Every metadata key of an object, read with a lfd_*_metadata_key call,
-// which answers LFD_E_NOT_FOUND past the last key.
+// Every metadata key of an object, read with a lfd_*_metadata_key_at call.
 template <typename H>
 std::vector<std::string> metadata_keys(
     H* h, lfd_status (*key_at)(H*, uint32_t, char*, size_t, size_t*)) {
-  std::vector<std::string> keys;
-  for (uint32_t i = 0;; ++i) {
-    auto key = read_string(
-        [&](char* buf, size_t cap, size_t* len) { return key_at(h, i, buf, cap, len); },
-        "metadata key " + std::to_string(i));
-    if (!key) return keys;
-    keys.push_back(std::move(*key));
-  }
+  return lfd::cpp::read_list(
+      [&](uint32_t i, char* buf, size_t cap, size_t* len) { return key_at(h, i, buf, cap, len); });
 }
 
 const char* act_kind_name(uint32_t kind) {
@@ -45,10 +38,10 @@ int print_dataset(const std::string& path, const lfd_dataset* ds, bool json) {
   std::vector<lfd_level_info> levels(info.num_levels);
   for (uint32_t i = 0; i < info.num_levels; ++i) {
     levels[i] = LFD_LEVEL_INFO_INIT;
-    check(lfd_dataset_level_info(ds, i, &levels[i]));
+    check(lfd_dataset_level_at(ds, i, &levels[i]));
   }
   std::vector<std::pair<std::string, std::string>> meta;
-  for (const std::string& key : metadata_keys(ds, &lfd_dataset_metadata_key)) {
+  for (const std::string& key : metadata_keys(ds, &lfd_dataset_metadata_key_at)) {
     if (auto value = dataset_metadata(ds, key)) meta.emplace_back(key, *value);
   }
   if (json) {
@@ -107,7 +100,7 @@ int print_dataset(const std::string& path, const lfd_dataset* ds, bool json) {
 int print_policy(const std::string& path, const lfd_policy* policy, bool json) {
   const struct lfd_policy_info info = policy_info(policy);
   std::vector<std::pair<std::string, std::string>> meta;
-  for (const std::string& key : metadata_keys(policy, &lfd_policy_metadata_key)) {
+  for (const std::string& key : metadata_keys(policy, &lfd_policy_metadata_key_at)) {
     if (auto value = policy_metadata(policy, key)) meta.emplace_back(key, *value);
   }
   if (json) {

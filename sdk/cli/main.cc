@@ -40,10 +40,13 @@ void print_log(int32_t level, const char* message, void*) {
 
 // The registered learners, for the help text ("?" if the list is unavailable).
 std::string learner_names() {
-  char buf[1024];
-  size_t length = 0;
-  if (lfd_learner_list(buf, sizeof buf, &length) != LFD_OK) return "?";
-  return buf;
+  try {
+    std::string names;
+    for (const std::string& n : lfd::cpp::algorithms()) names += (names.empty() ? "" : ",") + n;
+    return names;
+  } catch (const Failure&) {
+    return "?";
+  }
 }
 
 int run(int argc, char** argv) {

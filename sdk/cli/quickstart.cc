@@ -41,7 +41,7 @@ lfd_level_info find_level(const lfd_dataset* ds, int32_t level) {
   const struct lfd_dataset_info info = dataset_info(ds);
   for (uint32_t i = 0; i < info.num_levels; ++i) {
     lfd_level_info li = LFD_LEVEL_INFO_INIT;
-    check(lfd_dataset_level_info(ds, i, &li));
+    check(lfd_dataset_level_at(ds, i, &li));
     if (li.level == level) return li;
   }
   throw Failure(LFD_E_INTERNAL, format("the recorded dataset has no quality level %d", level));
@@ -123,8 +123,8 @@ int run_quickstart(const QuickstartOptions& o) {
     t.policy = Policy(raw_policy);
     {
       ProgressPrinter progress("eval " + label);
-      check(lfd_evaluate_with_progress(t.policy.get(), env.get(), o.eval_episodes, eval_seed,
-                                       &t.result, &ProgressPrinter::callback, &progress));
+      t.result = evaluate(t.policy.get(), env.get(), o.eval_episodes, eval_seed,
+                          &ProgressPrinter::callback, &progress);
       progress.complete();
     }
     t.steps = policy_metadata(t.policy.get(), "train_steps").value_or("?");

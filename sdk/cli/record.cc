@@ -56,7 +56,7 @@ int run_record(const RecordOptions& o) {
   const struct lfd_dataset_info info = dataset_info(ds.get());
   lfd_level_info li = LFD_LEVEL_INFO_INIT;
   for (uint32_t i = 0; i < info.num_levels; ++i) {
-    check(lfd_dataset_level_info(ds.get(), i, &li));
+    check(lfd_dataset_level_at(ds.get(), i, &li));
     if (li.level == o.level) break;
   }
   std::printf("recorded %llu episodes of %s (noise %g, seed %llu)\n",

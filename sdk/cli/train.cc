@@ -109,8 +109,8 @@ int run_train(const TrainOptions& o) {
     lfd_eval_result result = LFD_EVAL_RESULT_INIT;
     {
       ProgressPrinter eval_progress("eval");
-      check(lfd_evaluate_with_progress(policy.get(), env.get(), o.eval_episodes, o.eval_seed,
-                                       &result, &ProgressPrinter::callback, &eval_progress));
+      result = evaluate(policy.get(), env.get(), o.eval_episodes, o.eval_seed,
+                        &ProgressPrinter::callback, &eval_progress);
       eval_progress.complete();
     }
     std::printf("eval on %s, %u episodes: return %s, success %s, length %.1f\n",

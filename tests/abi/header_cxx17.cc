@@ -4,8 +4,10 @@
 // at compile time, with static_assert, every size, offset, member type, lfd_api slot type
 // and macro value of abi_layout.h, and that every public struct is a trivial
 // standard-layout type (what C and C++ agree on). At run time it checks the *_INIT macros
-// and status names against the linked library.
+// and status names against the linked library. The C++ face (lfd/lfd.hpp) is included
+// too, so that it also compiles warning-free under these flags.
 #include "lfd/lfd.h"
+#include "lfd/lfd.hpp"
 
 #include <cstddef>
 #include <cstdio>

@@ -64,7 +64,7 @@ void expect_error(const std::string& text, const std::string& fragment) {
     parse_mapping(text);
     FAIL() << "accepted: " << text;
   } catch (const lfd_adapter::AdapterError& e) {
-    EXPECT_EQ(e.code(), LFD_E_FORMAT);
+    EXPECT_EQ(e.status(), LFD_E_FORMAT);
     EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
   }
 }

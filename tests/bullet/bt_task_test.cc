@@ -147,14 +147,14 @@ TEST(BtTask, UnknownTaskAndOptionAreRefused) {
     make("hopper");
     FAIL();
   } catch (const lfd_adapter::AdapterError& e) {
-    EXPECT_EQ(e.code(), LFD_E_NOT_FOUND);
+    EXPECT_EQ(e.status(), LFD_E_NOT_FOUND);
     EXPECT_NE(std::string(e.what()).find("bullet:cartpole"), std::string::npos);
   }
   try {
     make("push", {{"speed", "1"}});
     FAIL();
   } catch (const lfd_adapter::AdapterError& e) {
-    EXPECT_EQ(e.code(), LFD_E_CONFIG);
+    EXPECT_EQ(e.status(), LFD_E_CONFIG);
     EXPECT_NE(std::string(e.what()).find("max_speed"), std::string::npos);
   }
 }

@@ -29,7 +29,7 @@ TEST(EmbeddedModels, UnknownFileIsNotFoundListingTheKnownOnes) {
     embedded_model_text("nope.xml");
     ADD_FAILURE();
   } catch (const lfd_adapter::AdapterError& e) {
-    EXPECT_EQ(e.code(), LFD_E_NOT_FOUND);
+    EXPECT_EQ(e.status(), LFD_E_NOT_FOUND);
     EXPECT_NE(std::string(e.what()).find("nope.xml"), std::string::npos);
     if (kNumEmbeddedModels > 0) {
       EXPECT_NE(std::string(e.what()).find(kEmbeddedModels[0].name), std::string::npos);

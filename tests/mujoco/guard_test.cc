@@ -33,7 +33,7 @@ AdapterError catch_error(Fn&& fn) {
 
 TEST(MjGuard, ErrorBecomesExceptionWithMuJoCoMessage) {
   const AdapterError e = catch_error([] { guarded("test call", [] { mju_error("boom 42"); }); });
-  EXPECT_EQ(e.code(), LFD_E_INTERNAL);
+  EXPECT_EQ(e.status(), LFD_E_INTERNAL);
   EXPECT_NE(std::string(e.what()).find("boom 42"), std::string::npos) << e.what();
   EXPECT_NE(std::string(e.what()).find("test call"), std::string::npos) << e.what();
 }
@@ -41,7 +41,7 @@ TEST(MjGuard, ErrorBecomesExceptionWithMuJoCoMessage) {
 TEST(MjGuard, CallerNamesTheStatus) {
   const AdapterError e =
       catch_error([] { guarded("x", LFD_E_FORMAT, [] { mju_error("bad"); }); });
-  EXPECT_EQ(e.code(), LFD_E_FORMAT);
+  EXPECT_EQ(e.status(), LFD_E_FORMAT);
 }
 
 TEST(MjGuard, RestoresHostHandlersAndDoesNotCallThem) {
@@ -117,7 +117,7 @@ TEST(MjGuard, BrokenXmlIsFormatErrorWithMuJoCoMessage) {
                                                        "type='nosuchtype'/></body></worldbody>"
                                                        "</mujoco>");
   const AdapterError e = catch_error([&] { load_xml(path.c_str(), nullptr); });
-  EXPECT_EQ(e.code(), LFD_E_FORMAT);
+  EXPECT_EQ(e.status(), LFD_E_FORMAT);
   EXPECT_NE(std::string(e.what()).find("nosuchtype"), std::string::npos) << e.what();
   std::remove(path.c_str());
 }
@@ -150,7 +150,7 @@ TEST(MjGuard, StackOverflowIsAnError) {
   xml.insert(xml.find("<option"), "<size nstack=\"20\"/>\n  ");
   const std::string path = lfd_mujoco_test::write_temp(xml);
   const AdapterError e = catch_error([&] { load_xml(path.c_str(), nullptr); });
-  EXPECT_EQ(e.code(), LFD_E_FORMAT);
+  EXPECT_EQ(e.status(), LFD_E_FORMAT);
   EXPECT_NE(std::string(e.what()).find("Stack overflow"), std::string::npos) << e.what();
   std::remove(path.c_str());
   // ... and in mj_step a guarded error (the stack shrunk by hand).

@@ -45,7 +45,7 @@ lfd_status config_error(const std::string& task, const Opts& opts) {
   try {
     make(task, opts);
   } catch (const AdapterError& e) {
-    return e.code();
+    return e.status();
   }
   return LFD_OK;
 }

@@ -100,7 +100,7 @@ TEST(MjEnv, GetSetStateRoundTrip) {
     env->set_state(s.data(), obs);
     ADD_FAILURE();
   } catch (const AdapterError& e) {
-    EXPECT_EQ(e.code(), LFD_E_NUMERIC);
+    EXPECT_EQ(e.status(), LFD_E_NUMERIC);
   }
 }
 
@@ -211,7 +211,7 @@ TEST(MjEnv, LoadModelFileErrors) {
     load_model_file("/nonexistent/dir/model.xml");
     ADD_FAILURE();
   } catch (const AdapterError& e) {
-    EXPECT_EQ(e.code(), LFD_E_IO);
+    EXPECT_EQ(e.status(), LFD_E_IO);
     EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/model.xml"), std::string::npos);
   }
   const std::string path = lfd_mujoco_test::write_temp("<mujoco><worldbody><body>");
@@ -219,7 +219,7 @@ TEST(MjEnv, LoadModelFileErrors) {
     load_model_file(path);
     ADD_FAILURE();
   } catch (const AdapterError& e) {
-    EXPECT_EQ(e.code(), LFD_E_FORMAT);
+    EXPECT_EQ(e.status(), LFD_E_FORMAT);
     EXPECT_NE(std::string(e.what()).find("MuJoCo refused"), std::string::npos) << e.what();
   }
   std::remove(path.c_str());
@@ -230,7 +230,7 @@ TEST(MjEnv, EmbeddedModels) {
     load_embedded_model("no_such_model.xml");
     ADD_FAILURE();
   } catch (const AdapterError& e) {
-    EXPECT_EQ(e.code(), LFD_E_NOT_FOUND);
+    EXPECT_EQ(e.status(), LFD_E_NOT_FOUND);
   }
   const std::vector<std::string> names = embedded_model_names();
   for (const std::string& n : names) {

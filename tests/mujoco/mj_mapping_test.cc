@@ -30,7 +30,7 @@ class MappingTest : public ::testing::Test {
     try {
       Mapping map(text.c_str(), m_);
     } catch (const AdapterError& e) {
-      EXPECT_EQ(e.code(), LFD_E_FORMAT) << e.what();
+      EXPECT_EQ(e.status(), LFD_E_FORMAT) << e.what();
       return e.what();
     }
     ADD_FAILURE() << "accepted: " << text;
