@@ -9,7 +9,12 @@ else()
 endif()
 
 set(LFD_PYTHON_ENV "LFD_LIBRARY=$<TARGET_FILE:lfd>;LFD_CLI=$<TARGET_FILE:lfd_cli>;PYTHONDONTWRITEBYTECODE=1")
+set(LFD_PYTHON_TIMEOUT 180)
 if(LFD_SANITIZE)
+  # A sanitized Debug build runs the CLI several times slower: every subprocess
+  # timeout in the tests (tests/python/_common.py) and ctest's own grow with it.
+  list(APPEND LFD_PYTHON_ENV "LFD_TEST_TIMEOUT_SCALE=5")
+  set(LFD_PYTHON_TIMEOUT 900)
   # python3 is not instrumented: the sanitizer runtimes must be loaded first,
   # and Python's own allocations at exit are not lfd's leaks.
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
@@ -29,6 +34,6 @@ if(LFD_PYTHON)
     set_tests_properties(python_${name} PROPERTIES
       ENVIRONMENT "${LFD_PYTHON_ENV}"
       LABELS "python"
-      TIMEOUT 180)
+      TIMEOUT ${LFD_PYTHON_TIMEOUT})
   endforeach()
 endif()

@@ -3,6 +3,8 @@
 Environment (set by tests/python/CMakeLists.txt under ctest):
   LFD_LIBRARY  path of liblfd.so.1 (else the binding's own search)
   LFD_CLI      path of the lfd executable (else the newest build/*/bin/lfd)
+  LFD_TEST_TIMEOUT_SCALE  multiplies every subprocess timeout (the asan preset sets it:
+               a sanitized build runs several times slower)
 """
 
 import os
@@ -31,10 +33,15 @@ import tempfile  # noqa: E402
 import unittest  # noqa: E402
 
 
+def scaled_timeout(seconds):
+    """A subprocess timeout in seconds, scaled for slow (sanitized) builds."""
+    return seconds * float(os.environ.get("LFD_TEST_TIMEOUT_SCALE", "1"))
+
+
 def run_cli(*args, cwd=None, env=None, timeout=120):
     """Runs the lfd executable; returns the CompletedProcess (text output)."""
     return subprocess.run([CLI] + list(args), cwd=cwd, env=env, capture_output=True, text=True,
-                          timeout=timeout)
+                          timeout=scaled_timeout(timeout))
 
 
 class CliTestCase(unittest.TestCase):

@@ -6,7 +6,7 @@ import pty
 import subprocess
 import unittest
 
-from _common import CLI, CliTestCase, run_cli as run
+from _common import CLI, CliTestCase, run_cli as run, scaled_timeout
 
 ENV = "builtin:point_reach"
 
@@ -171,7 +171,7 @@ class CliTest(CliTestCase):
         master, slave = pty.openpty()
         try:
             proc = subprocess.run([CLI] + args + ["--force"], stdout=subprocess.PIPE,
-                                  stderr=slave, timeout=60)
+                                  stderr=slave, timeout=scaled_timeout(60))
         finally:
             os.close(slave)
         err = b""

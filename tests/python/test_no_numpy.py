@@ -5,7 +5,7 @@ import subprocess
 import sys
 import unittest
 
-from _common import HERE, REPO
+from _common import HERE, REPO, scaled_timeout
 
 SCRIPT = r"""
 import sys
@@ -44,7 +44,7 @@ class NoNumpyTest(unittest.TestCase):
         env = dict(os.environ, LFD_NO_NUMPY="1")
         code = SCRIPT % {"bindings": os.path.join(REPO, "bindings", "python"), "tests": HERE}
         proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
-                              text=True, timeout=120)
+                              text=True, timeout=scaled_timeout(120))
         self.assertEqual(proc.returncode, 0, proc.stderr)
         self.assertEqual(proc.stdout.strip(), "ok")
 

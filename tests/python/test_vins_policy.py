@@ -7,7 +7,7 @@ import sys
 import tempfile
 import unittest
 
-from _common import HERE, lfd
+from _common import HERE, lfd, scaled_timeout
 
 CONFIG = {"value_hidden": "16", "model_hidden": "32,32", "steps": "200", "bc_steps": "200",
           "k": "8", "seed": "3"}
@@ -37,7 +37,7 @@ class VinsPolicyTest(unittest.TestCase):
             demos.close()
             proc = subprocess.run([sys.executable, "-c", LOAD_AND_ACT, HERE, path] +
                                   ["%.9g" % v for v in obs],
-                                  capture_output=True, text=True, timeout=120,
+                                  capture_output=True, text=True, timeout=scaled_timeout(120),
                                   env=dict(os.environ))
             self.assertEqual(proc.returncode, 0, proc.stderr)
             self.assertEqual(proc.stdout.strip(), here)
