@@ -15,15 +15,16 @@ Handle<EnvObject> env_rw(lfd_env* env) {
 Handle<EnvObject> env_ro(const lfd_env* env) {
   return lookup<EnvObject>(env, Kind::kEnv, Access::kShared, "env");
 }
-// Outputs are written only on success: envs write here first.
-float* scratch(size_t n) {
-  thread_local std::vector<float> buf;
-  if (buf.size() < n) buf.resize(n);
-  return buf.data();
+// Outputs are written only on success: envs write into the handle's own
+// staging first (objects.h says why it is not shared).
+float* staging(EnvObject& o) {
+  o.staging.resize(o.env->spec().obs_dim);
+  return o.staging.data();
 }
 
 lfd_env* wrap(std::unique_ptr<Env> e) {
-  std::unique_ptr<EnvObject> o(new EnvObject{std::move(e)});
+  std::unique_ptr<EnvObject> o(new EnvObject());
+  o->env = std::move(e);
   lfd_env* h = reinterpret_cast<lfd_env*>(register_typed(Kind::kEnv, o.get()));
   o.release();
   return h;
@@ -70,7 +71,7 @@ LFD_API lfd_status lfd_env_reset(lfd_env* env, uint64_t seed, float* obs_out) {
   return guard("lfd_env_reset", [&] {
     auto h = env_rw(env);
     require_arg(obs_out, "obs_out");
-    float* tmp = scratch(h->env->spec().obs_dim);
+    float* tmp = staging(*h);
     h->env->reset(seed, tmp);
     std::copy(tmp, tmp + h->env->spec().obs_dim, obs_out);
   });
@@ -84,7 +85,7 @@ LFD_API lfd_status lfd_env_step(lfd_env* env, const float* act, float* obs_out,
     require_arg(obs_out, "obs_out");
     require_arg(reward_out, "reward_out");
     require_arg(end_flags_out, "end_flags_out");
-    float* tmp = scratch(h->env->spec().obs_dim);
+    float* tmp = staging(*h);
     const StepResult r = h->env->step(act, tmp);
     std::copy(tmp, tmp + h->env->spec().obs_dim, obs_out);
     *reward_out = r.reward;

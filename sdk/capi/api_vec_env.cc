@@ -12,16 +12,11 @@ namespace {
 
 constexpr uint32_t kMaxEnvs = 4096;
 
-Handle<VecEnv> venv_rw(lfd_vec_env* v) {
-  return lookup<VecEnv>(v, Kind::kVecEnv, Access::kExclusive, "venv");
+Handle<VecEnvObject> venv_rw(lfd_vec_env* v) {
+  return lookup<VecEnvObject>(v, Kind::kVecEnv, Access::kExclusive, "venv");
 }
-
-// Outputs are written only on success: the vector env writes here first.
-std::vector<float>& scratch(size_t i, size_t n) {
-  thread_local std::vector<float> bufs[2];
-  if (bufs[i].size() < n) bufs[i].resize(n);
-  return bufs[i];
-}
+// Outputs are written only on success: the vector env writes into the handle's
+// own staging first (objects.h says why it is not shared).
 
 }  // namespace
 
@@ -42,7 +37,8 @@ LFD_API lfd_status lfd_vec_env_create(const char* spec, const lfd_config* cfg, u
     const Config c = config_of(cfg);
     std::vector<std::unique_ptr<Env>> envs;
     for (uint32_t i = 0; i < num_envs; ++i) envs.push_back(make_env(spec, c));
-    auto v = std::make_unique<VecEnv>(std::move(envs), num_threads);
+    auto v = std::make_unique<VecEnvObject>();
+    v->venv = std::make_unique<VecEnv>(std::move(envs), num_threads);
     *out = reinterpret_cast<lfd_vec_env*>(register_typed(Kind::kVecEnv, v.get()));
     v.release();
   });
@@ -52,9 +48,11 @@ LFD_API lfd_status lfd_vec_env_reset(lfd_vec_env* venv, uint64_t seed, float* ob
   return guard("lfd_vec_env_reset", [&] {
     auto h = venv_rw(venv);
     require_arg(obs_out, "obs_out");
-    const size_t n = size_t{h->size()} * h->spec().obs_dim;
-    std::vector<float>& obs = scratch(0, n);
-    h->reset(seed, obs.data());
+    VecEnv& v = *h->venv;
+    const size_t n = size_t{v.size()} * v.spec().obs_dim;
+    std::vector<float>& obs = h->obs;
+    obs.resize(n);
+    v.reset(seed, obs.data());
     std::copy(obs.begin(), obs.begin() + n, obs_out);
   });
 }
@@ -68,19 +66,22 @@ LFD_API lfd_status lfd_vec_env_step(lfd_vec_env* venv, const float* act, float* 
     require_arg(obs_out, "obs_out");
     require_arg(reward_out, "reward_out");
     require_arg(end_flags_out, "end_flags_out");
-    const uint32_t n = h->size();
-    const size_t no = size_t{n} * h->spec().obs_dim;
-    std::vector<float>& obs = scratch(0, no + n);
-    std::vector<float>& fin = scratch(1, no);
-    thread_local std::vector<uint32_t> flags;
-    if (flags.size() < n) flags.resize(n);
+    VecEnv& v = *h->venv;
+    const uint32_t n = v.size();
+    const size_t no = size_t{n} * v.spec().obs_dim;
+    std::vector<float>& obs = h->obs;
+    std::vector<float>& fin = h->final_obs;
+    std::vector<uint32_t>& flags = h->flags;
+    obs.resize(no + n);
+    fin.resize(no);
+    flags.resize(n);
     float* rew = obs.data() + no;
-    h->step(act, obs.data(), rew, flags.data(), final_obs_out ? fin.data() : nullptr);
+    v.step(act, obs.data(), rew, flags.data(), final_obs_out ? fin.data() : nullptr);
     std::copy(obs.begin(), obs.begin() + no, obs_out);
     std::copy(rew, rew + n, reward_out);
     std::copy(flags.begin(), flags.begin() + n, end_flags_out);
     if (final_obs_out) {
-      const uint32_t od = h->spec().obs_dim;
+      const uint32_t od = v.spec().obs_dim;
       for (uint32_t i = 0; i < n; ++i)
         if (flags[i] & (LFD_END_TERMINATED | LFD_END_TRUNCATED))
           std::copy(fin.begin() + size_t{i} * od, fin.begin() + size_t{i + 1} * od,
@@ -92,10 +93,10 @@ LFD_API lfd_status lfd_vec_env_step(lfd_vec_env* venv, const float* act, float* 
 LFD_API lfd_status lfd_vec_env_info(const lfd_vec_env* venv, struct lfd_env_info* out,
                                     uint32_t* num_envs_out) {
   return guard("lfd_vec_env_info", [&] {
-    auto h = lookup<VecEnv>(venv, Kind::kVecEnv, Access::kShared, "venv");
+    auto h = lookup<VecEnvObject>(venv, Kind::kVecEnv, Access::kShared, "venv");
     require_out(out, "out");
-    write_out(out, env_info_of(h->env(0)));
-    if (num_envs_out) *num_envs_out = h->size();
+    write_out(out, env_info_of(h->venv->env(0)));
+    if (num_envs_out) *num_envs_out = h->venv->size();
   });
 }
 

@@ -21,6 +21,13 @@ lfd_status set_error(lfd_status code, const char* message) noexcept {
   return code;
 }
 
+lfd_status set_error_in(const char* fn, lfd_status code, const char* message) noexcept {
+  char text[1024];
+  std::snprintf(text, sizeof text, "%s: %s", fn ? fn : "lfd", message ? message : "");
+  set_thread_error(text);
+  return code;
+}
+
 void clear_error() noexcept { clear_thread_error(); }
 
 const char* last_error() noexcept { return thread_error(); }

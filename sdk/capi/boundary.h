@@ -22,6 +22,8 @@ namespace lfd::capi {
 
 // Records a failure for lfd_last_error() on this thread; returns code.
 lfd_status set_error(lfd_status code, const char* message) noexcept;
+// The same with the message "fn: message", formatted without allocating.
+lfd_status set_error_in(const char* fn, lfd_status code, const char* message) noexcept;
 void clear_error() noexcept;
 // Logs through the host's callback, if any.
 void log(int32_t level, const std::string& message) noexcept;
@@ -31,25 +33,25 @@ lfd_status set_log_callback(lfd_log_fn fn, int32_t max_level, void* user) noexce
 
 template <typename F>
 lfd_status guard(const char* fn, F&& body) noexcept {
+  // The message is cleared before the body (so that a callback's
+  // lfd_set_error is the only one the callback env can quote) and again after
+  // a success: calls the body made from inside a host callback may have left
+  // theirs, and lfd_last_error() describes this call's outcome only.
   try {
     clear_error();
     body();
+    clear_error();
     return LFD_OK;
   } catch (const Error& e) {
+    clear_error();
     if (e.code() == LFD_LIST_END) return LFD_LIST_END;  // not an error: no message
-    std::string msg;
-    try {
-      msg = std::string(fn) + ": " + e.what();
-    } catch (...) {
-      return set_error(e.code(), e.what());
-    }
-    return set_error(e.code(), msg.c_str());
+    return set_error_in(fn, e.code(), e.what());
   } catch (const std::bad_alloc&) {
-    return set_error(LFD_E_OUT_OF_MEMORY, "out of memory");
+    return set_error_in(fn, LFD_E_OUT_OF_MEMORY, "out of memory");
   } catch (const std::exception& e) {
-    return set_error(LFD_E_INTERNAL, e.what());
+    return set_error_in(fn, LFD_E_INTERNAL, e.what());
   } catch (...) {
-    return set_error(LFD_E_INTERNAL, "unknown internal error");
+    return set_error_in(fn, LFD_E_INTERNAL, "unknown internal error");
   }
 }
 
