@@ -1,5 +1,7 @@
 #include "mj_env.h"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -66,6 +68,10 @@ mjModel* load_embedded_model(const std::string& file) {
 }
 
 mjModel* load_model_file(const std::string& path) {
+  // Regular files only: opening a FIFO without a writer would wait forever.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    raise(LFD_E_IO, "cannot read MJCF file '%s': not a regular file", path.c_str());
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr)
     raise(LFD_E_IO, "cannot read MJCF file '%s': %s", path.c_str(), std::strerror(errno));

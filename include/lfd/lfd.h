@@ -16,7 +16,9 @@
  *  - Outputs. Outputs are written only on success. A failed call changes no
  *    handle and no file.
  *  - Errors. After a failure, lfd_last_error() returns a one-line message for
- *    the calling thread naming the argument and what was expected.
+ *    the calling thread naming the argument and what was expected. It stays
+ *    valid until the thread's next lfd call; after a successful call it is ""
+ *    (also when calls made from inside that call's host callbacks failed).
  *  - Handles. Every object is an opaque handle. Handles are checked against a
  *    registry (slot, generation and kind), never dereferenced: a NULL,
  *    destroyed, or wrong-kind handle gives LFD_E_INVALID_HANDLE, never a crash.
@@ -59,6 +61,13 @@
  *        if (s != LFD_OK) { ... lfd_last_error() ... }
  *        ...
  *      }
+ *  - Files. Loads read regular files only: a directory, FIFO, socket or
+ *    device is refused at once with LFD_E_IO (never waited on). Saves are
+ *    atomic (a temporary file beside the target, fsync, rename) and replace
+ *    regular files only: a target that exists and is not a regular file is
+ *    refused with LFD_E_IO and left alone. A symbolic link is written through:
+ *    its final target is replaced atomically and the link stays (a link to a
+ *    missing file is refused).
  *  - Experimental calls. Calls declared in the "Experimental" section at the
  *    end are not frozen: they may change or go away in any minor version, are
  *    not in the lfd_api table, and are declared only when the host defines
@@ -587,7 +596,11 @@ LFD_API lfd_status lfd_env_create_callbacks(const lfd_env_callbacks* cb,
 LFD_API lfd_status lfd_env_reset(lfd_env* env, uint64_t seed, float* obs_out);
 
 /** Takes one step with act_dim floats. Box actions outside the bounds are
- *  clipped. After an end flag is returned the env must be reset.
+ *  clipped. After an end flag is returned the env must be reset; so too
+ *  after a step that failed in the simulation (LFD_E_CALLBACK: a host
+ *  callback's non-zero status, a simulator error): until the next reset,
+ *  steps give LFD_E_STATE. A step refused for its arguments (NaN action,
+ *  bad index) leaves the episode going.
  *  Errors: LFD_E_INVALID_HANDLE, LFD_E_BUSY, LFD_E_STATE (not reset, or the
  *  episode has ended), LFD_E_NUMERIC (NaN/Inf action), LFD_E_INVALID_ARGUMENT
  *  (discrete index out of range), LFD_E_CALLBACK. */
@@ -747,8 +760,12 @@ typedef struct lfd_record_options {
   float noise;            /* box: Gaussian noise std as a fraction of half
                              the action range (or absolute if unbounded);
                              discrete: probability of a uniform random choice */
-  uint32_t max_attempts;  /* with only_successful, give up after this many
-                             episodes (0 = 100 * episodes) */
+  uint32_t max_attempts;  /* give up after this many episodes (0 = 100 *
+                             episodes): attempts are repeated when an episode
+                             is discarded, for lacking success (with
+                             only_successful) or for ending in a simulation
+                             failure (LFD_END_SIM_FAILURE episodes are never
+                             kept) */
   /* ---- version 1.1: read only when struct_size covers it (a caller built
      against 1.0 passes the shorter size and gets random_prob = 0) ---- */
   float random_prob;      /* epsilon in [0, 1]: probability per step of
@@ -782,7 +799,9 @@ LFD_API lfd_status lfd_record_options_init(lfd_record_options* options, size_t s
  *  bounds that differ from the env's), LFD_E_INVALID_ARGUMENT
  *  (noise or random_prob out of range), LFD_E_UNSUPPORTED (no policy, no
  *  expert and random_prob < 1), LFD_E_STATE (ds has an open episode), LFD_E_CALLBACK,
- *  LFD_E_CANCELLED, LFD_E_NOT_FOUND (only_successful and too few successes). */
+ *  LFD_E_CANCELLED, LFD_E_NOT_FOUND (max_attempts episodes used up before
+ *  enough were kept: the message counts those discarded for a simulation
+ *  failure and those without success). */
 LFD_API lfd_status lfd_record(lfd_env* env, const lfd_policy* policy,
                               const lfd_record_options* options,
                               lfd_dataset* ds, lfd_progress_fn cb, void* user);
@@ -1026,7 +1045,8 @@ typedef struct lfd_eval_options {
   uint32_t struct_size;     /* sizeof(lfd_eval_options) */
   uint32_t episodes;        /* episodes to run (default 10) */
   uint64_t seed;            /* episode i is reset with seed + i (default 0) */
-  lfd_progress_fn progress; /* called per episode (phase "eval"); may be NULL */
+  lfd_progress_fn progress; /* called about every 100 ms, also within an
+                               episode (phase "eval"); may be NULL */
   void* user;               /* passed to progress */
 } lfd_eval_options;
 #define LFD_EVAL_OPTIONS_INIT {sizeof(lfd_eval_options), 10, 0, NULL, NULL}

@@ -1,6 +1,8 @@
 #include "data/atomic_file.h"
 
 #include <fcntl.h>
+#include <limits.h>
+#include <stdlib.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -76,6 +78,39 @@ int open_unique_temp(const std::string& dir, const std::string& base, std::strin
   return -1;
 }
 
+const char* kind_of(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  return "not a regular file";
+}
+
+// The file a save replaces: `path` itself, or, when it is a symbolic link,
+// the link's final target (written through, the link kept). Refuses targets
+// that exist and are not regular files, and links to missing files.
+std::string save_target(const std::string& path) {
+  struct stat lst {};
+  if (::lstat(path.c_str(), &lst) != 0) return path;  // a new file (a bad directory: open says)
+  std::string target = path;
+  if (S_ISLNK(lst.st_mode)) {
+    char resolved[PATH_MAX];
+    if (::realpath(path.c_str(), resolved) == nullptr) {
+      const int e = errno;
+      fail(LFD_E_IO,
+           "cannot write '%s': it is a symbolic link whose target cannot be resolved (%s)",
+           path.c_str(), std::strerror(e));
+    }
+    target = resolved;
+  }
+  struct stat st {};
+  if (::stat(target.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    fail(LFD_E_IO, "cannot write '%s': it is %s; lfd saves replace regular files only",
+         path.c_str(), kind_of(st.st_mode));
+  return target;
+}
+
 }  // namespace
 
 namespace testing {
@@ -85,11 +120,12 @@ void set_write_fault(int64_t fail_after_bytes, int err) {
 }
 }  // namespace testing
 
-void write_file_atomic(const std::string& path, const void* data, size_t size) {
-  if (path.empty()) fail(LFD_E_INVALID_ARGUMENT, "file path is empty");
-  if (path.back() == '/')
-    fail(LFD_E_INVALID_ARGUMENT, "file path '%s' names a directory", path.c_str());
+void write_file_atomic(const std::string& requested, const void* data, size_t size) {
+  if (requested.empty()) fail(LFD_E_INVALID_ARGUMENT, "file path is empty");
+  if (requested.back() == '/')
+    fail(LFD_E_INVALID_ARGUMENT, "file path '%s' names a directory", requested.c_str());
   if (data == nullptr && size != 0) fail(LFD_E_INVALID_ARGUMENT, "data to write is NULL");
+  const std::string path = save_target(requested);
   const std::string dir = dir_of(path);
   std::string tmp;
   const int fd = open_unique_temp(dir, base_of(path), &tmp);
@@ -137,7 +173,9 @@ void write_file_atomic(const std::string& path, const void* data, size_t size) {
 
 std::vector<uint8_t> read_file(const std::string& path) {
   if (path.empty()) fail(LFD_E_INVALID_ARGUMENT, "file path is empty");
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: opening a FIFO without a writer must not wait; anything but
+  // a regular file is refused below, and regular files ignore the flag.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
     const int e = errno;
     fail(LFD_E_IO, "cannot open '%s': %s", path.c_str(), std::strerror(e));
@@ -150,7 +188,8 @@ std::vector<uint8_t> read_file(const std::string& path) {
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
-    fail(LFD_E_IO, "cannot read '%s': not a regular file", path.c_str());
+    fail(LFD_E_IO, "cannot read '%s': it is %s, not a regular file", path.c_str(),
+         kind_of(st.st_mode));
   }
   const uint64_t size = static_cast<uint64_t>(st.st_size);
   if (size > kMaxFileBytes) {

@@ -1,6 +1,8 @@
 // The learning-curve recorder (see curve.h).
 #include "learners/curve.h"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cinttypes>
 #include <cmath>
@@ -181,6 +183,10 @@ void CurveRecorder::record(const Env& env, const CurveRow& row,
   }
   text += line;
 
+  // Regular files only (a FIFO without a reader would block the learner).
+  struct stat st {};
+  if (::stat(opt_.file.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    fail(LFD_E_IO, "cannot write learning curve '%s': not a regular file", opt_.file.c_str());
   FILE* f = std::fopen(opt_.file.c_str(), mode);
   if (!f) fail_io(opt_.file, errno);
   const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();

@@ -2,12 +2,16 @@
 
 #include <dirent.h>
 #include <gtest/gtest.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstring>
 #include <fstream>
+#include <sstream>
 
 #include "data_test_util.h"
 
@@ -161,11 +165,11 @@ TEST(AtomicFile, MissingDirectoryFails) {
                [&] { write_file_atomic(dir.file("no/such/dir/x.bin"), data.data(), data.size()); });
 }
 
-TEST(AtomicFile, TargetIsADirectoryFailsAtRenameAndCleansUp) {
+TEST(AtomicFile, TargetIsADirectoryIsRefusedAndLeftAlone) {
   TempDir dir;
   ASSERT_EQ(mkdir(dir.file("d").c_str(), 0755), 0);
   const auto data = bytes(10, 1);
-  expect_error(LFD_E_IO, "rename failed",
+  expect_error(LFD_E_IO, "it is a directory; lfd saves replace regular files only",
                [&] { write_file_atomic(dir.file("d"), data.data(), data.size()); });
   EXPECT_EQ(list_dir(dir.path()), std::vector<std::string>{"d"});
 }
@@ -182,6 +186,82 @@ TEST(AtomicFile, ReadErrors) {
                [&] { read_file(dir.file("missing")); });
   expect_error(LFD_E_IO, "not a regular file", [&] { read_file(dir.path()); });
   expect_error(LFD_E_INVALID_ARGUMENT, "empty", [] { read_file(""); });
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+mode_t lmode(const std::string& path) {
+  struct stat st {};
+  return ::lstat(path.c_str(), &st) == 0 ? st.st_mode : 0;
+}
+
+// Issue 18, finding 2: a FIFO without a writer is refused at once, not waited on
+// (before, open() blocked forever; ctest's timeout would fail this test).
+TEST(AtomicFile, ReadRefusesAFifoWithoutWaiting) {
+  TempDir dir;
+  const std::string fifo = dir.file("pipe");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+  expect_error(LFD_E_IO, "a FIFO, not a regular file", [&] { read_file(fifo); });
+}
+
+// Finding 3: a save never replaces what is not a regular file.
+TEST(AtomicFile, SaveRefusesFifosSocketsAndDirectoriesAndLeavesThem) {
+  TempDir dir;
+  const std::string fifo = dir.file("pipe");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+  expect_error(LFD_E_IO, "it is a FIFO; lfd saves replace regular files only",
+               [&] { write_file_atomic(fifo, "x", 1); });
+  EXPECT_TRUE(S_ISFIFO(lmode(fifo)));
+
+  const std::string sock = dir.file("sock");
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  ASSERT_LT(sock.size(), sizeof addr.sun_path);
+  std::memcpy(addr.sun_path, sock.c_str(), sock.size() + 1);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0) << std::strerror(errno);
+  expect_error(LFD_E_IO, "it is a socket", [&] { write_file_atomic(sock, "x", 1); });
+  EXPECT_TRUE(S_ISSOCK(lmode(sock)));
+  ::close(fd);
+
+  const std::string sub = dir.file("sub");
+  ASSERT_EQ(mkdir(sub.c_str(), 0700), 0);
+  expect_error(LFD_E_IO, "it is a directory", [&] { write_file_atomic(sub, "x", 1); });
+  EXPECT_TRUE(S_ISDIR(lmode(sub)));
+  // Nothing was left behind: no temporaries beside them.
+  EXPECT_EQ(list_dir(dir.path()).size(), 3u);
+}
+
+// A symbolic link is written through: its target gets the new bytes, the link stays.
+TEST(AtomicFile, SaveWritesThroughASymlinkToItsTarget) {
+  TempDir dir;
+  const std::string target = dir.file("target.bin");
+  const std::string link = dir.file("link.bin");
+  write_file_atomic(target, "old", 3);
+  ASSERT_EQ(symlink("target.bin", link.c_str()), 0);
+  write_file_atomic(link, "new!", 4);
+  EXPECT_TRUE(S_ISLNK(lmode(link)));
+  EXPECT_EQ(slurp(target), "new!");
+  // A link to a link: the final target.
+  const std::string link2 = dir.file("link2.bin");
+  ASSERT_EQ(symlink(link.c_str(), link2.c_str()), 0);
+  write_file_atomic(link2, "newer", 5);
+  EXPECT_TRUE(S_ISLNK(lmode(link2)));
+  EXPECT_TRUE(S_ISLNK(lmode(link)));
+  EXPECT_EQ(slurp(target), "newer");
+  // A dangling link is refused and kept.
+  const std::string dangling = dir.file("dangling.bin");
+  ASSERT_EQ(symlink("missing.bin", dangling.c_str()), 0);
+  expect_error(LFD_E_IO, "symbolic link whose target cannot be resolved",
+               [&] { write_file_atomic(dangling, "x", 1); });
+  EXPECT_TRUE(S_ISLNK(lmode(dangling)));
+  EXPECT_EQ(list_dir(dir.path()).size(), 4u);
 }
 
 TEST(AtomicFile, ReadRefusesFilesAbove2GiB) {
