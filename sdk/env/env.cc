@@ -23,6 +23,7 @@ void Env::reset(uint64_t seed, float* obs) {
   // A reset that fails leaves no usable episode (a host simulator may be
   // half-way through its own reset), so the env must be reset again.
   active_ = false;
+  step_failed_ = false;
   t_ = 0;
   do_reset(seed, obs);
   for (uint32_t i = 0; i < spec_.obs_dim; ++i)
@@ -39,6 +40,9 @@ StepResult Env::step(const float* act, float* obs) {
   require_pointer(obs, "obs", spec_.name);
   if (!active_) {
     if (!has_state_) fail(LFD_E_STATE, "env '%s' must be reset before step", spec_.name.c_str());
+    if (step_failed_)
+      fail(LFD_E_STATE, "env '%s': the episode's last step failed; call reset",
+           spec_.name.c_str());
     fail(LFD_E_STATE, "env '%s': episode has ended; call reset", spec_.name.c_str());
   }
   const ActionSpace& space = spec_.act_space;
@@ -48,7 +52,17 @@ StepResult Env::step(const float* act, float* obs) {
   for (uint32_t i = 0; i < space.dim; ++i) act_buf_[i] = act[i];
   space.clip(act_buf_.data());
 
-  StepResult r = do_step(act_buf_.data(), obs);
+  StepResult r;
+  try {
+    r = do_step(act_buf_.data(), obs);
+  } catch (...) {
+    // A step that failed (a simulator error, a host callback's non-zero
+    // status) leaves no episode to continue: the next step is LFD_E_STATE
+    // until a reset.
+    active_ = false;
+    step_failed_ = true;
+    throw;
+  }
   bool bad_obs = false;
   for (uint32_t i = 0; i < spec_.obs_dim; ++i) {
     if (!std::isfinite(obs[i])) {
@@ -83,6 +97,11 @@ void Env::expert_act(const float* obs, float* act) {
   require_pointer(act, "act", spec_.name);
   require_finite(obs, spec_.obs_dim, "obs");
   do_expert_act(obs, act);
+  // The expert is host code: its actions are checked like any host number.
+  for (uint32_t i = 0; i < spec_.act_space.dim; ++i)
+    if (!std::isfinite(act[i]))
+      fail(LFD_E_NUMERIC, "env '%s': the scripted expert produced a non-finite action (act[%u] "
+           "is %s)", spec_.name.c_str(), i, std::isnan(act[i]) ? "NaN" : "infinite");
 }
 
 void Env::get_state(double* state) {
@@ -93,6 +112,10 @@ void Env::get_state(double* state) {
   if (!has_state_)
     fail(LFD_E_STATE, "env '%s' must be reset before get_state", spec_.name.c_str());
   do_get_state(state);
+  for (uint32_t i = 0; i < spec_.state_dim; ++i)
+    if (!std::isfinite(state[i]))
+      fail(LFD_E_NUMERIC, "env '%s': get_state produced a non-finite value (state[%u] is %s)",
+           spec_.name.c_str(), i, std::isnan(state[i]) ? "NaN" : "infinite");
 }
 
 void Env::continue_episode_at(uint32_t t) {
@@ -122,6 +145,7 @@ void Env::set_state(const double* state, float* obs) {
     t_ = old_t;
     throw;
   }
+  step_failed_ = false;
   for (uint32_t i = 0; i < spec_.obs_dim; ++i)
     if (!std::isfinite(obs[i])) {
       active_ = false;

@@ -73,6 +73,7 @@ class Env {
   bool active_ = false;
   uint32_t t_ = 0;
   std::vector<float> act_buf_;
+  bool step_failed_ = false;     // the last step threw: LFD_E_STATE until reset
   bool has_state_ = false;       // reset or set_state has succeeded once
 };
 

@@ -342,6 +342,53 @@ lfd_env_callbacks host_callbacks() {
   return cb;
 }
 
+// Issue 18, finding 10: every number a host callback hands back is checked,
+// not only steps and resets.
+int32_t nan_get_state(double* state, void*) {
+  state[0] = 1.0;
+  state[1] = NAN;
+  return 0;
+}
+int32_t ok_set_state(const double*, float* obs, void*) {
+  obs[0] = 0.0f;
+  return 0;
+}
+int32_t nan_expert(const float*, float* act, void*) {
+  act[0] = INFINITY;
+  return 0;
+}
+
+TEST(Callbacks, NonFiniteStatesAndExpertActionsFromTheHostAreRefused) {
+  HostEnv host;
+  lfd_env_callbacks cb = host_callbacks();
+  cb.state_dim = 2;
+  cb.get_state = nan_get_state;
+  cb.set_state = ok_set_state;
+  cb.expert_act = nan_expert;
+  lfd_env* env;
+  ASSERT_LFD_OK(lfd_env_create_callbacks(&cb, &host, &env));
+  float obs[1];
+  ASSERT_LFD_OK(lfd_env_reset(env, 0, obs));
+  double state[2] = {7, 7};
+  EXPECT_LFD_ERR(lfd_env_get_state(env, state), LFD_E_NUMERIC, "state[1] is NaN");
+  EXPECT_EQ(state[0], 7);  // outputs only on success
+  float act[1] = {3};
+  EXPECT_LFD_ERR(lfd_env_expert_act(env, obs, act), LFD_E_NUMERIC, "act[0] is infinite");
+  EXPECT_EQ(act[0], 3);
+  // Recording with that expert stops with the same error and keeps nothing.
+  lfd_dataset* ds;
+  ASSERT_LFD_OK(lfd_dataset_create(1, 1, &ds));
+  lfd_record_options o = LFD_RECORD_OPTIONS_INIT;
+  o.episodes = 1;
+  EXPECT_LFD_ERR(lfd_record(env, nullptr, &o, ds, nullptr, nullptr), LFD_E_NUMERIC,
+                 "non-finite action");
+  struct lfd_dataset_info info = LFD_DATASET_INFO_INIT;
+  ASSERT_LFD_OK(lfd_dataset_info(ds, &info));
+  EXPECT_EQ(info.episodes, 0u);
+  lfd_dataset_destroy(ds);
+  lfd_env_destroy(env);
+}
+
 TEST(Callbacks, FailingCallbacksGiveCallbackErrors) {
   HostEnv host;
   lfd_env_callbacks cb = host_callbacks();

@@ -167,6 +167,11 @@ TEST_F(FileEnvTest, InjectedMuJoCoErrorIsAnErrorNotAnExit) {
   EXPECT_EQ(rc, LFD_E_CALLBACK);
   EXPECT_NE(std::string(lfd_last_error()).find("injected failure"), std::string::npos)
       << lfd_last_error();
+  // Issue 18, finding 4: the episode is over; stepping on is LFD_E_STATE until a reset.
+  EXPECT_EQ(lfd_env_step(env_, act, obs, &r, &flags), LFD_E_STATE);
+  EXPECT_NE(std::string(lfd_last_error()).find("last step failed; call reset"),
+            std::string::npos)
+      << lfd_last_error();
   ASSERT_EQ(lfd_env_reset(env_, 1, obs), LFD_OK) << lfd_last_error();
   EXPECT_EQ(lfd_env_step(env_, act, obs, &r, &flags), LFD_OK) << lfd_last_error();
 }

@@ -276,8 +276,12 @@ TEST(CallbackEnvTest, NonZeroReturnIsCallbackError) {
   EXPECT_LFD_ERROR(env->step(act, obs), LFD_E_CALLBACK,
                    "env callback 'step' of 'host_line' returned 3");
   EXPECT_EQ(env->steps_in_episode(), 0u);
-  EXPECT_TRUE(env->episode_active());
+  // The failed step ended the episode: stepping on is LFD_E_STATE until a reset.
+  EXPECT_FALSE(env->episode_active());
   h.fail_step = 0;
+  EXPECT_LFD_ERROR(env->step(act, obs), LFD_E_STATE, "last step failed; call reset");
+  env->reset(0, obs);
+  EXPECT_NO_THROW(env->step(act, obs));
   h.fail_get = -1;
   EXPECT_LFD_ERROR(env->get_state(state), LFD_E_CALLBACK,
                    "env callback 'get_state' of 'host_line' returned -1");
