@@ -39,6 +39,7 @@ EvalResult evaluate(const Policy& policy, Env& env, uint32_t episodes, uint64_t 
       ++t;
       flags = r.end_flags;
       if (flags) break;
+      if (progress) progress->report(ep, NAN, ep ? sum / ep : NAN);  // ~100 ms, within episodes
     }
     sum += ret;
     sum_sq += ret * ret;
@@ -121,14 +122,22 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
   const uint32_t limit = es.horizon ? es.horizon : kDefaultEvalStepLimit;
   std::vector<float> obs(es.obs_dim), prev(es.obs_dim), act(as.dim);
   uint32_t kept = 0;
-  uint64_t attempt = 0, steps_kept = 0;
+  uint64_t attempt = 0, steps_kept = 0, sim_failures = 0, unsuccessful = 0;
   // Progress counts episodes, or steps when a step budget ends the recording.
   if (progress) progress->set_total(opt.max_steps ? opt.max_steps : opt.episodes);
   while (kept < opt.episodes && (opt.max_steps == 0 || steps_kept < opt.max_steps)) {
-    if (attempt >= max_attempts)
-      fail(LFD_E_NOT_FOUND,
-           "only %u of %u requested successful episodes after %llu attempts (noise %g)", kept,
-           opt.episodes, static_cast<unsigned long long>(attempt), static_cast<double>(opt.noise));
+    if (attempt >= max_attempts) {
+      std::string why;
+      if (sim_failures)
+        why += strformat("%llu ended in a simulation failure",
+                         static_cast<unsigned long long>(sim_failures));
+      if (unsuccessful)
+        why += strformat("%s%llu without success (only_successful)", why.empty() ? "" : ", ",
+                         static_cast<unsigned long long>(unsuccessful));
+      fail(LFD_E_NOT_FOUND, "kept only %u of %u requested episodes after %llu attempts (%s; noise %g)",
+           kept, opt.episodes, static_cast<unsigned long long>(attempt), why.c_str(),
+           static_cast<double>(opt.noise));
+    }
     const uint64_t episode_seed = opt.seed + attempt;
     ++attempt;
     uint64_t mix = episode_seed ^ 0x6C6664726563ull;  // noise stream differs from the env's
@@ -169,6 +178,9 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
         prev.swap(obs);
         const StepResult r = env.step(act.data(), obs.data());
         ++t;
+        // Within the episode too: the host hears from us (and can cancel)
+        // about every 100 ms however slow its env's steps are.
+        if (progress) progress->report(opt.max_steps ? steps_kept + t : kept);
         flags = r.end_flags;
         if (flags & LFD_END_SIM_FAILURE) break;  // not a normal transition: dropped
         ds.add_step(prev.data(), act.data(), r.reward);
@@ -179,8 +191,12 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
         }
       }
       if (t >= limit && !flags) flags = LFD_END_TRUNCATED;
-      const bool keep = !(flags & LFD_END_SIM_FAILURE) &&
-                        (!opt.only_successful || (flags & LFD_END_SUCCESS));
+      const bool sim_failed = (flags & LFD_END_SIM_FAILURE) != 0;
+      const bool keep = !sim_failed && (!opt.only_successful || (flags & LFD_END_SUCCESS));
+      if (sim_failed)
+        ++sim_failures;
+      else if (!keep)
+        ++unsuccessful;
       if (keep && ds.has_open_episode()) {
         ds.end_episode(obs.data(), flags);
         ++kept;

@@ -40,7 +40,8 @@ Collector::Collector(const CollectorOptions& o, uint32_t obs_dim, uint32_t num_e
 }
 
 void Collector::collect(VecEnv& vec, const ActorCritic& ac, uint64_t k, Rng& rng,
-                        RolloutBuffer* buf, RolloutEpisodes* episodes) {
+                        RolloutBuffer* buf, RolloutEpisodes* episodes,
+                        const std::function<void(uint64_t)>& on_step) {
   const uint32_t n = num_envs_, t_max = opt_.steps, od = obs_dim_;
   if (vec.size() != n || vec.spec().obs_dim != od || ac.obs_dim() != od)
     fail(LFD_E_DIMENSION, "collector for %u envs x %u observation values given a vector env of "
@@ -94,6 +95,7 @@ void Collector::collect(VecEnv& vec, const ActorCritic& ac, uint64_t k, Rng& rng
     ac.sample(x_, rng, &a_, &lp_, &v_);
     buf->act.middleCols(c0, n) = a_;
     vec.step(a_.data(), next_obs_.data(), rew_.data(), flags_.data(), final_obs_.data());
+    if (on_step) on_step(static_cast<uint64_t>(t + 1) * n);
 
     // Values of the final observations of truncated episodes, in one batch.
     std::vector<uint32_t> cut;

@@ -23,6 +23,7 @@
 #define LFD_SDK_RL_ROLLOUT_H_
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -76,8 +77,12 @@ class Collector {
 
   // Rollout number k (0, 1, ...). Throws what the env throws; the collector
   // is then unchanged except for its statistics (the caller should stop).
+  // on_step, if given, is called after every vector step with the env steps
+  // taken so far in this rollout (progress and cancellation within a rollout:
+  // what it throws, collect throws).
   void collect(VecEnv& vec, const ActorCritic& ac, uint64_t k, Rng& rng, RolloutBuffer* buf,
-               RolloutEpisodes* episodes);
+               RolloutEpisodes* episodes,
+               const std::function<void(uint64_t)>& on_step = nullptr);
 
   const RunningNormalizer& obs_stats() const { return obs_stats_; }
   // Adds raw observations (obs_dim x N) to the observation statistics, as if

@@ -1,5 +1,7 @@
 // lfd_record through the C API: the versioned options struct and epsilon-random actions.
+#include <cmath>
 #include <cstddef>
+#include <cstring>
 
 #include "capi/capi_test_util.h"
 
@@ -63,6 +65,57 @@ TEST(Record, TooSmallOptionsAndBadRandomProbAreRefused) {
   o.random_prob = 2.0f;
   EXPECT_LFD_ERR(lfd_record(env, nullptr, &o, ds, nullptr, nullptr), LFD_E_INVALID_ARGUMENT,
                  "random_prob");
+  struct lfd_dataset_info info = LFD_DATASET_INFO_INIT;
+  ASSERT_LFD_OK(lfd_dataset_info(ds, &info));
+  EXPECT_EQ(info.episodes, 0u);
+  lfd_dataset_destroy(ds);
+  lfd_env_destroy(env);
+}
+
+// Issue 18, finding 7: episodes that end in a simulation failure are dropped
+// and retried; when the attempts run out, the message says so (not "success",
+// which was not asked for), and the count of attempts is 64-bit (finding 6).
+int32_t nan_reset(uint64_t, float* obs, void*) {
+  obs[0] = 0.0f;
+  return 0;
+}
+int32_t nan_step(const float*, float* obs, float* reward, uint32_t* flags, void* user) {
+  int* steps = static_cast<int*>(user);
+  obs[0] = ++*steps % 3 == 0 ? NAN : 0.5f;  // every episode's third step blows up
+  *reward = 1.0f;
+  *flags = 0;
+  return 0;
+}
+
+TEST(Record, SimulationFailuresAreCountedInTheMessageWhenAttemptsRunOut) {
+  lfd_env_callbacks cb;
+  std::memset(&cb, 0, sizeof cb);
+  cb.struct_size = sizeof cb;
+  cb.obs_dim = 1;
+  cb.act_dim = 1;
+  cb.action_kind = LFD_SPACE_BOX;
+  cb.horizon = 10;
+  static const float lo = -1.0f, hi = 1.0f;
+  cb.action_low = &lo;
+  cb.action_high = &hi;
+  cb.reset = nan_reset;
+  cb.step = nan_step;
+  int steps = 0;
+  lfd_env* env = nullptr;
+  lfd_dataset* ds = nullptr;
+  ASSERT_LFD_OK(lfd_env_create_callbacks(&cb, &steps, &env));
+  ASSERT_LFD_OK(lfd_dataset_create(1, 1, &ds));
+  lfd_record_options o = LFD_RECORD_OPTIONS_INIT;
+  o.episodes = 2;
+  o.max_attempts = 3;
+  o.random_prob = 1.0f;  // no policy or expert needed
+  const lfd_status s = lfd_record(env, nullptr, &o, ds, nullptr, nullptr);
+  EXPECT_EQ(s, LFD_E_NOT_FOUND);
+  const std::string msg = lfd_last_error();
+  EXPECT_NE(msg.find("kept only 0 of 2 requested episodes after 3 attempts"), std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("3 ended in a simulation failure"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("success"), std::string::npos) << msg;
   struct lfd_dataset_info info = LFD_DATASET_INFO_INIT;
   ASSERT_LFD_OK(lfd_dataset_info(ds, &info));
   EXPECT_EQ(info.episodes, 0u);

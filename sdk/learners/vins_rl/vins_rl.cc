@@ -199,6 +199,8 @@ TrainReport VinsRlLearner::stage(ProgressReporter& progress) {
           ++kept;
         }
         ++len;
+        // Progress and cancellation within the stage (rate-limited to ~100 ms).
+        progress.report(steps_done() + i + 1);
         if (r.end_flags) {
           returns.push_back(ret);
           if (r.end_flags & LFD_END_SUCCESS) ++successes;
