@@ -68,6 +68,25 @@ void Mlp::add_layer(uint32_t in, uint32_t out, Activation act, bool ln) {
 }
 
 void Mlp::finish_layout() {
+  uint64_t total = 0;
+  for (const Layer& l : layers_) {
+    // in x out < 2^64; the sum is compared with the limit before it grows.
+    const uint64_t weights = static_cast<uint64_t>(l.out) * l.in;
+    const uint64_t rest = (l.layer_norm ? 3u : 1u) * uint64_t{l.out};
+    if (weights > kMaxMlpParameters || rest > kMaxMlpParameters ||
+        total + weights + rest > kMaxMlpParameters) {
+      total = kMaxMlpParameters + 1;
+      break;
+    }
+    total += weights + rest;
+  }
+  if (total > kMaxMlpParameters) {
+    std::string shape;
+    for (const Layer& l : layers_) shape += (shape.empty() ? std::to_string(l.in) : "") + "x" +
+                                            std::to_string(l.out);
+    fail(LFD_E_CONFIG, "a network of shape %s has over %llu parameters, the most lfd builds",
+         shape.c_str(), static_cast<unsigned long long>(kMaxMlpParameters));
+  }
   size_t off = 0;
   max_width_ = 0;
   for (Layer& l : layers_) {

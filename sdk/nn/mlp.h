@@ -39,6 +39,12 @@ namespace lfd::nn {
 
 enum class MlpInit { kOrthogonal, kFanInUniform };
 
+// The largest network lfd builds: 2^26 parameters (256 MiB of floats, as
+// much again for gradients). Larger ones are refused (LFD_E_CONFIG) before
+// anything is allocated, so a config or a damaged checkpoint cannot make the
+// host allocate and initialize gigabytes.
+constexpr uint64_t kMaxMlpParameters = uint64_t{1} << 26;
+
 struct MlpSpec {
   uint32_t input_dim = 0;
   std::vector<uint32_t> hidden;                          // widths of hidden layers

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -11,7 +12,9 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/rng.h"
 #include "data/checkpoint_io.h"
+#include "data/envelope.h"
 #include "data/policy_io.h"
 #include "env/env.h"
 #include "learners/learner_registry.h"
@@ -213,6 +216,43 @@ TEST(GoldenCheckpoint, EveryMissingOrStrayEntryIsAFormatError) {
     expect_refused(bad_config, "with an unknown config key");
     EXPECT_GE(tried, 3u);
   }
+}
+
+// Issue 18, finding 8: a checkpoint whose payload was changed but whose
+// checksums were recomputed is refused as LFD_E_FORMAT (the status lfd.h
+// promises for a bad file), never with a config, numeric or state error.
+TEST(GoldenCheckpoint, MutatedPayloadsWithValidChecksumsAreFormatErrors) {
+  uint64_t seed = 0x5eed;
+  size_t refused = 0, loaded = 0;
+  for (const GoldenCase& c : cases()) {
+    SCOPED_TRACE(c.file);
+    const std::vector<uint8_t> file = read_file(golden_path(c.file));
+    EnvelopeHeader header;
+    const AlignedBuffer payload = open_envelope(file.data(), file.size(), kKindCheckpoint, 99,
+                                                &header);
+    for (int m = 0; m < 300; ++m) {
+      std::vector<uint8_t> bytes(payload.data(), payload.data() + payload.size());
+      const int flips = 1 + static_cast<int>(splitmix64(seed) % 3);
+      for (int f = 0; f < flips; ++f) {
+        const size_t at = static_cast<size_t>(splitmix64(seed) % bytes.size());
+        bytes[at] = static_cast<uint8_t>(splitmix64(seed));
+      }
+      const std::vector<uint8_t> sealed =
+          seal_envelope(kKindCheckpoint, header.format_version, bytes.data(), bytes.size());
+      if (std::getenv("LFD_TEST_TRACE")) std::fprintf(stderr, "%s mutation %d\n", c.file, m);
+      try {
+        restore_learner(parse_checkpoint(sealed.data(), sealed.size()));
+        ++loaded;
+      } catch (const Error& e) {
+        ++refused;
+        EXPECT_TRUE(e.code() == LFD_E_FORMAT || e.code() == LFD_E_NOT_FOUND)
+            << "mutation " << m << ": status " << e.code() << ": " << e.what();
+      }
+    }
+  }
+  EXPECT_GT(refused, 0u);
+  std::printf("mutated checkpoints: %zu refused as FORMAT/NOT_FOUND, %zu loaded\n", refused,
+              loaded);
 }
 
 // Writes the golden files (run once, with the lfd 1.1 learners):
