@@ -1,5 +1,6 @@
 #include "core/config.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -67,8 +68,40 @@ std::string shortest_double_text(double v) {
 ConfigReader::ConfigReader(const Config& cfg, std::string owner)
     : cfg_(cfg), owner_(std::move(owner)) {}
 
+// The number grammar of config values, strict: an optional sign, decimal
+// digits with an optional fraction, an optional exponent; nothing else (no
+// spaces, no hex, no "inf" or "nan").
+static bool is_decimal_number(const std::string& s) {
+  size_t i = 0, n = s.size();
+  if (i < n && (s[i] == '+' || s[i] == '-')) ++i;
+  size_t digits = 0;
+  while (i < n && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++digits;
+  if (i < n && s[i] == '.') {
+    ++i;
+    while (i < n && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++digits;
+  }
+  if (digits == 0) return false;
+  if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < n && (s[i] == '+' || s[i] == '-')) ++i;
+    size_t exp_digits = 0;
+    while (i < n && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++exp_digits;
+    if (exp_digits == 0) return false;
+  }
+  return i == n;
+}
+
+// Integers: an optional sign and decimal digits only.
+static bool is_decimal_integer(const std::string& s) {
+  size_t i = (!s.empty() && (s[0] == '+' || s[0] == '-')) ? 1 : 0;
+  if (i == s.size()) return false;
+  for (; i < s.size(); ++i)
+    if (!std::isdigit(static_cast<unsigned char>(s[i]))) return false;
+  return true;
+}
+
 static bool parse_double(const std::string& s, double* out) {
-  if (s.empty()) return false;
+  if (!is_decimal_number(s)) return false;
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
@@ -78,17 +111,11 @@ static bool parse_double(const std::string& s, double* out) {
 }
 
 static bool parse_int(const std::string& s, int64_t* out) {
-  if (s.empty()) return false;
+  if (!is_decimal_integer(s)) return false;
   errno = 0;
   char* end = nullptr;
   const long long v = std::strtoll(s.c_str(), &end, 10);
-  if (errno != 0 || end != s.c_str() + s.size()) {
-    // Accept integral values written in floating-point form ("1e6").
-    double d;
-    if (!parse_double(s, &d) || d != std::floor(d) || std::fabs(d) > 9.0e18) return false;
-    *out = static_cast<int64_t>(d);
-    return true;
-  }
+  if (errno != 0 || end != s.c_str() + s.size()) return false;
   *out = v;
   return true;
 }
@@ -122,8 +149,10 @@ double ConfigReader::get_double(const std::string& key, double def, double lo, d
   auto it = cfg_.find(key);
   if (it != cfg_.end()) {
     if (!parse_double(it->second, &v))
-      fail(LFD_E_CONFIG, "%s: '%s' = '%s' is not a number", owner_.c_str(), key.c_str(),
-           it->second.c_str());
+      fail(LFD_E_CONFIG,
+           "%s: '%s' = '%s' is not a number (decimal digits with an optional sign, fraction "
+           "and exponent, e.g. 3e-4; no spaces)",
+           owner_.c_str(), key.c_str(), it->second.c_str());
     if (v < lo || v > hi)
       fail(LFD_E_CONFIG, "%s: '%s' = %g is outside [%g, %g]", owner_.c_str(), key.c_str(),
            v, lo, hi);
@@ -140,8 +169,10 @@ int64_t ConfigReader::get_int(const std::string& key, int64_t def, int64_t lo, i
   auto it = cfg_.find(key);
   if (it != cfg_.end()) {
     if (!parse_int(it->second, &v))
-      fail(LFD_E_CONFIG, "%s: '%s' = '%s' is not an integer", owner_.c_str(), key.c_str(),
-           it->second.c_str());
+      fail(LFD_E_CONFIG,
+           "%s: '%s' = '%s' is not an integer (decimal digits with an optional sign, e.g. "
+           "1000000; no exponent, no spaces)",
+           owner_.c_str(), key.c_str(), it->second.c_str());
     if (v < lo || v > hi)
       fail(LFD_E_CONFIG, "%s: '%s' = %lld is outside [%lld, %lld]", owner_.c_str(),
            key.c_str(), static_cast<long long>(v), static_cast<long long>(lo),
@@ -206,6 +237,8 @@ std::vector<int64_t> ConfigReader::get_int_list(const std::string& key,
   auto it = cfg_.find(key);
   if (it != cfg_.end()) {
     v.clear();
+    // Empty and "none" both mean an empty list: checkpoints and snapshot
+    // metadata since 1.0 store a resolved empty list as "".
     if (!it->second.empty() && it->second != "none") {
       for (const auto& p : split(it->second, ',')) {
         int64_t x;

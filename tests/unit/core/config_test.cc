@@ -47,7 +47,7 @@ TEST(ConfigTest, KeysAreLowercaseWordsUpTo64Bytes) {
 }
 
 TEST(ConfigReaderTest, TypedValuesDefaultsAndRanges) {
-  Config c{{"lr", "0.5"}, {"n", "1e3"}, {"on", "yes"}, {"mode", "b"}, {"w", "1,2,3"},
+  Config c{{"lr", "0.5"}, {"n", "1000"}, {"on", "yes"}, {"mode", "b"}, {"w", "1,2,3"},
            {"x", "0.25,1"}};
   ConfigReader r(c, "thing");
   EXPECT_EQ(r.get_double("lr", 1.0, 0.0, 1.0), 0.5);
@@ -71,6 +71,35 @@ TEST(ConfigReaderTest, BadValuesNameTheKeyAndTheRange) {
   EXPECT_EQ(code_of([&] { r.get_bool("b", true); }), LFD_E_CONFIG);
   EXPECT_NE(message_of([&] { r.get_choice("m", "a", {"a", "b"}); }).find("not one of: a, b"),
             std::string::npos);
+}
+
+// Issue 18, finding 9: numbers are strict, and the message says what is allowed.
+TEST(ConfigReaderTest, NumbersFollowOneStrictGrammar) {
+  for (const char* bad : {" 1", "1 ", "0x1p-7", "0x10", "inf", "nan", "1e", ".", "+", "1.2.3",
+                          "1,5", "--1", ""}) {
+    Config c{{"lr", bad}};
+    ConfigReader r(c, "thing");
+    EXPECT_EQ(code_of([&] { r.get_double("lr", 0.5, -1e30, 1e30); }), LFD_E_CONFIG) << bad;
+  }
+  for (const char* bad : {"1e3", "1.0", " 5", "5 ", "0x10", "1000000000000000000000", ""}) {
+    Config c{{"n", bad}};
+    ConfigReader r(c, "thing");
+    EXPECT_EQ(code_of([&] { r.get_int("n", 1, -100, 1000000); }), LFD_E_CONFIG) << bad;
+  }
+  Config c{{"a", "3e-4"}, {"b", "-.5"}, {"c", "+2."}, {"n", "-12"}, {"m", "+7"}};
+  ConfigReader r(c, "thing");
+  EXPECT_EQ(r.get_double("a", 0, -1, 1), 3e-4);
+  EXPECT_EQ(r.get_double("b", 0, -1, 1), -0.5);
+  EXPECT_EQ(r.get_double("c", 0, -5, 5), 2.0);
+  EXPECT_EQ(r.get_int("n", 0, -100, 100), -12);
+  EXPECT_EQ(r.get_int("m", 0, -100, 100), 7);
+  Config e{{"n", "1e3"}};
+  ConfigReader re(e, "thing");
+  EXPECT_NE(message_of([&] { re.get_int("n", 0, 0, 5000); }).find("no exponent"),
+            std::string::npos);
+  Config none{{"hidden", "none"}};
+  ConfigReader rn(none, "learner 'bc'");
+  EXPECT_TRUE(rn.get_int_list("hidden", {64}, 1, 4096).empty());
 }
 
 TEST(ConfigReaderTest, UnknownKeysAreReportedWithTheValidOnes) {
