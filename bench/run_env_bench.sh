@@ -82,6 +82,16 @@ fi
 log "vector env scaling"
 "$B/capi_vec_env_bench" --envs 8 --seconds "$SECS" --rounds 3 mujoco:hopper mujoco:ant bullet:cartpole \
   builtin:pendulum >"$TMP/vec.md"
+# The same with one CPU-bound process beside it (a user's machine is rarely
+# idle): 2 threads must not be slower than 1 (issue 18).
+log "vector env scaling beside a busy process"
+BUSY_LOAD_BEFORE="$(cut -d' ' -f1-3 /proc/loadavg)"
+yes >/dev/null &
+BUSY=$!
+"$B/capi_vec_env_bench" --envs 8 --seconds "$SECS" --rounds 3 mujoco:hopper mujoco:ant bullet:cartpole \
+  builtin:pendulum >"$TMP/vec_busy.md" || { kill "$BUSY"; exit 1; }
+kill "$BUSY"
+wait "$BUSY" 2>/dev/null || true
 LOAD_AFTER="$(cut -d' ' -f1-3 /proc/loadavg)"
 
 {
@@ -112,9 +122,18 @@ LOAD_AFTER="$(cut -d' ' -f1-3 /proc/loadavg)"
   echo
   echo "\`lfd_vec_env_step\` on 8 envs with random actions and auto-reset. Target: ≥ 1.8× on this 2-core machine."
   echo "The built-in pendulum steps in well under a microsecond, so thread hand-off dominates it; it is"
-  echo "shown to make that cost visible, not as a target case. Best of 3 interleaved rounds each."
+  echo "shown to make that cost visible. Best of 3 interleaved rounds each. The pool times"
+  echo "blocks of steps on the caller alone and on both threads and uses the faster (sdk/env/vec_env.h),"
+  echo "so 2 threads must never be much slower than 1: target ≥ 0.95× for every task, here and below."
   echo
   cat "$TMP/vec.md"
+  echo
+  echo "### Beside one busy process"
+  echo
+  echo "The same measurement with \`yes >/dev/null\` running throughout (load average before it $BUSY_LOAD_BEFORE)."
+  echo "Target: 2 threads ≥ 0.95× of 1 thread."
+  echo
+  cat "$TMP/vec_busy.md"
   echo
   echo "What the two cores give two *independent* single-threaded simulations here (two"
   echo "\`mujoco-testspeed\` processes at once against one alone): the most any thread pool can reach."

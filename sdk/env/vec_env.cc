@@ -47,6 +47,50 @@ void ParallelFor::run(uint32_t n, const std::function<void(uint32_t, uint32_t)>&
     fn(0, n);
     return;
   }
+  if (block_calls_ == 0) {
+    // A new block: time each mode once, then use the faster, probing the
+    // other after probe_interval_ blocks.
+    const int best = seconds_per_call_[1] < seconds_per_call_[0] ? 1 : 0;
+    probing_ = false;
+    if (!timed_[1]) {
+      block_mode_ = 1;
+    } else if (!timed_[0]) {
+      block_mode_ = 0;
+    } else if (blocks_since_probe_ >= probe_interval_) {
+      block_mode_ = 1 - best;
+      probing_ = true;
+    } else {
+      block_mode_ = best;
+    }
+    block_start_ = std::chrono::steady_clock::now();
+  }
+  if (block_mode_ == 1) {
+    run_pooled(n, fn);
+    ++pooled_calls_;
+  } else {
+    fn(0, n);
+    ++serial_calls_;
+  }
+  if (++block_calls_ < kBlockCalls) return;
+  block_calls_ = 0;
+  const double per_call =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - block_start_).count() /
+      kBlockCalls;
+  const int m = block_mode_;
+  const int best_before = seconds_per_call_[1] < seconds_per_call_[0] ? 1 : 0;
+  seconds_per_call_[m] = timed_[m] && !probing_ ? 0.5 * seconds_per_call_[m] + 0.5 * per_call
+                                                : per_call;
+  timed_[m] = true;
+  if (probing_) {
+    const int best_after = seconds_per_call_[1] < seconds_per_call_[0] ? 1 : 0;
+    probe_interval_ = best_after == best_before ? std::min(probe_interval_ * 2, 256u) : 8u;
+    blocks_since_probe_ = 0;
+  } else if (timed_[0] && timed_[1]) {
+    ++blocks_since_probe_;
+  }
+}
+
+void ParallelFor::run_pooled(uint32_t n, const std::function<void(uint32_t, uint32_t)>& fn) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     job_ = &fn;

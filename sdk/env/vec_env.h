@@ -6,6 +6,7 @@
 #define LFD_SDK_ENV_VEC_ENV_H_
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -36,11 +37,35 @@ class ParallelFor {
   uint32_t num_threads() const { return num_threads_; }
   // Calls fn(i, i + 1) for every i in [0, n); returns when all are done.
   // fn must not throw.
+  //
+  // The pool is never slower than the calling thread alone, give or take
+  // the probes: it times blocks of kBlockCalls calls run on the caller alone
+  // and blocks run on the whole pool, uses the faster, and re-times the
+  // other now and then (after 8 blocks, doubling up to 256 while the choice
+  // holds, back to 8 when it flips). On a busy machine, or with steps too
+  // cheap for a hand-off to pay, that is the caller alone.
   void run(uint32_t n, const std::function<void(uint32_t, uint32_t)>& fn);
+
+  static constexpr uint32_t kBlockCalls = 16;
+  // Calls run on the whole pool / on the caller alone so far (for tests and
+  // benchmarks).
+  uint64_t pooled_calls() const { return pooled_calls_; }
+  uint64_t serial_calls() const { return serial_calls_; }
 
  private:
   void worker();
   void take_items(const std::function<void(uint32_t, uint32_t)>& fn);
+  void run_pooled(uint32_t n, const std::function<void(uint32_t, uint32_t)>& fn);
+
+  // The adaptive choice (only the calling thread touches these).
+  double seconds_per_call_[2] = {0, 0};  // [0]: caller alone, [1]: pool
+  bool timed_[2] = {false, false};
+  int block_mode_ = 0;
+  bool probing_ = false;
+  uint32_t block_calls_ = 0;
+  uint32_t blocks_since_probe_ = 0, probe_interval_ = 8;
+  std::chrono::steady_clock::time_point block_start_;
+  uint64_t pooled_calls_ = 0, serial_calls_ = 0;
 
   uint32_t num_threads_;
   std::vector<std::thread> threads_;

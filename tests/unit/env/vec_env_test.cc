@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <set>
+#include <thread>
 #include <vector>
 
 #include "core/error.h"
@@ -43,6 +45,38 @@ TEST(ParallelForTest, WorkersReallyRunItems) {
     if (started.load() == 2) both = true;
   });
   EXPECT_TRUE(both.load());
+}
+
+// Issue 18, finding 12: the pool is never much slower than the caller alone.
+// Items run by a worker here cost 2 ms and items run by the caller nothing,
+// so hand-offs only lose: the pool must settle on the caller alone.
+TEST(ParallelForTest, RunsOnTheCallerAloneWhenHandOffsLose) {
+  ParallelFor pool(2);
+  const std::thread::id caller = std::this_thread::get_id();
+  const uint32_t calls = ParallelFor::kBlockCalls * 40;
+  for (uint32_t c = 0; c < calls; ++c)
+    pool.run(4, [&](uint32_t b, uint32_t e) {
+      if (std::this_thread::get_id() != caller)
+        std::this_thread::sleep_for(std::chrono::milliseconds(2 * (e - b)));
+    });
+  EXPECT_EQ(pool.serial_calls() + pool.pooled_calls(), calls);
+  EXPECT_GT(pool.serial_calls(), calls * 9 / 10) << pool.pooled_calls() << " pooled";
+}
+
+// And when items the caller runs wait 2 ms and a worker's cost nothing, the
+// pool halves a call of two items (a late worker only makes it as slow as
+// the caller alone, so a busy machine cannot reverse the order): the pool
+// must keep its workers, the probes of the caller alone aside.
+TEST(ParallelForTest, KeepsThePoolWhenItIsFaster) {
+  ParallelFor pool(2);
+  const std::thread::id caller = std::this_thread::get_id();
+  const uint32_t calls = ParallelFor::kBlockCalls * 20;
+  for (uint32_t c = 0; c < calls; ++c)
+    pool.run(2, [&](uint32_t b, uint32_t e) {
+      if (std::this_thread::get_id() == caller)
+        std::this_thread::sleep_for(std::chrono::milliseconds(2 * (e - b)));
+    });
+  EXPECT_GT(pool.pooled_calls(), calls * 7 / 10) << pool.serial_calls() << " on the caller";
 }
 
 TEST(EpisodeSeedTest, DistinctPerEnvAndEpisode) {
