@@ -154,8 +154,13 @@ namespace internal {
 namespace {
 
 std::mutex g_mutex;
-// Live recorders by address, with their busy flag. Lookups compare the
-// address only; a pointer is never dereferenced before it is found here.
+// Live recorders by handle, with their busy flag. A handle is not the
+// recorder's address but a number never issued twice (as liblfd's registry
+// does with its generations; an adapter may use only liblfd's public calls,
+// so it cannot share that registry): a destroyed recorder's handle can never
+// name a later recorder that happens to reuse the address. Handles are
+// looked up, never dereferenced.
+uint64_t g_next_handle = 0x4c46444d52000001ull;  // "LFDMR" + 1: not a heap address
 std::map<const void*, std::pair<std::unique_ptr<Recorder>, bool>>& table() {
   static auto* t = new std::map<const void*, std::pair<std::unique_ptr<Recorder>, bool>>;
   return *t;
@@ -164,8 +169,8 @@ std::map<const void*, std::pair<std::unique_ptr<Recorder>, bool>>& table() {
 }  // namespace
 
 void* add(std::unique_ptr<Recorder> r) {
-  void* h = r.get();
   std::lock_guard<std::mutex> lock(g_mutex);
+  void* h = reinterpret_cast<void*>(static_cast<uintptr_t>(g_next_handle++));
   table()[h] = {std::move(r), false};
   return h;
 }

@@ -106,6 +106,26 @@ TEST_F(RecorderTest, HandlesAreValidated) {
   EXPECT_EQ(lfd_mujoco_recorder_destroy(gone), LFD_E_INVALID_HANDLE);
 }
 
+// Issue 18, finding 11: a destroyed recorder's handle never names a later
+// recorder, even one that reuses its memory (handles are never reissued).
+TEST_F(RecorderTest, AStaleHandleNeverNamesALaterRecorder) {
+  std::vector<lfd_mujoco_recorder*> seen;
+  for (int i = 0; i < 50; ++i) {
+    lfd_mujoco_recorder* r = nullptr;
+    ASSERT_EQ(lfd_mujoco_recorder_create(m_, d_, kMapping, nullptr, ds_, &r), LFD_OK)
+        << lfd_last_error();
+    for (lfd_mujoco_recorder* old : seen) ASSERT_NE(old, r) << "handle reissued at " << i;
+    ASSERT_EQ(lfd_mujoco_recorder_destroy(r), LFD_OK);
+    // Freed and allocated again (same size): the old handle must stay dead.
+    EXPECT_EQ(lfd_mujoco_recorder_begin(r, 0), LFD_E_INVALID_HANDLE);
+    seen.push_back(r);
+  }
+  lfd_mujoco_recorder* live = nullptr;
+  ASSERT_EQ(lfd_mujoco_recorder_create(m_, d_, kMapping, nullptr, ds_, &live), LFD_OK);
+  for (lfd_mujoco_recorder* old : seen) EXPECT_EQ(lfd_mujoco_recorder_destroy(old), LFD_E_INVALID_HANDLE);
+  EXPECT_EQ(lfd_mujoco_recorder_destroy(live), LFD_OK);
+}
+
 TEST_F(RecorderTest, OrderNumbersAndDims) {
   ASSERT_EQ(lfd_mujoco_recorder_create(m_, d_, kMapping, nullptr, ds_, &rec_), LFD_OK);
   const float act = 0.1f;
