@@ -451,9 +451,14 @@ void Mapping::parse_line(const std::vector<std::string>& tok, int line) {
     (key == "terminate" ? terminate_ : success_).push_back(c);
   } else if (key == "horizon") {
     if (tok.size() != 2) bad(line, "expected 'horizon STEPS'");
+    if (horizon_line_) bad(line, format("horizon is given again (first on line %d)", horizon_line_));
+    horizon_line_ = line;
     horizon_ = static_cast<uint32_t>(parse_int(tok[1], line, "horizon", 0, 100000000));
   } else if (key == "frame_skip") {
     if (tok.size() != 2) bad(line, "expected 'frame_skip N'");
+    if (frame_skip_line_)
+      bad(line, format("frame_skip is given again (first on line %d)", frame_skip_line_));
+    frame_skip_line_ = line;
     frame_skip_ = static_cast<int>(parse_int(tok[1], line, "frame_skip", 1, 1000));
   } else {
     bad(line, format("unknown keyword '%s'; expected obs, action, reward, terminate, success, "

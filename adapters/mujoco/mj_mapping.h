@@ -132,6 +132,7 @@ class Mapping {
   std::vector<Check> success_;
   uint32_t horizon_ = 0;
   int frame_skip_ = 0;
+  int horizon_line_ = 0, frame_skip_line_ = 0;  // where each was given (0: not yet)
   double snap_time_ = 0.0;
   std::vector<double> snap_;         // one value per velocity term
   mutable std::vector<double> tmp_;  // eval scratch, sized at parse time

@@ -1,5 +1,6 @@
 #include "core/space.h"
 
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -55,11 +56,22 @@ std::string ActionSpace::describe() const {
   return is_discrete() ? strformat("discrete(%u)", n) : strformat("box(%u)", dim);
 }
 
-void validate_fields(const std::vector<ObsField>& fields, uint32_t obs_dim) {
+bool is_field_name_char(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == ':' ||
+         c == '-' || c == '[' || c == ']';
+}
+
+void validate_fields(const std::vector<ObsField>& fields, uint32_t obs_dim, bool strict_names) {
   std::set<std::string> names;
   for (const auto& f : fields) {
     if (f.name.empty() || f.name.size() >= LFD_NAME_MAX)
       fail(LFD_E_INVALID_ARGUMENT, "field name must have 1..%d bytes", LFD_NAME_MAX - 1);
+    if (strict_names)
+      for (char c : f.name)
+        if (!is_field_name_char(c))
+          fail(LFD_E_INVALID_ARGUMENT,
+               "field name '%s' has the character '%c'; names use letters, digits and _ . : - [ ]",
+               f.name.c_str(), std::isprint(static_cast<unsigned char>(c)) ? c : '?');
     if (!names.insert(f.name).second)
       fail(LFD_E_INVALID_ARGUMENT, "field '%s' is named twice", f.name.c_str());
     if (f.size == 0 || f.offset > obs_dim || f.size > obs_dim - f.offset)

@@ -48,8 +48,12 @@ struct ActionSpace {
 };
 
 // Throws LFD_E_DIMENSION when `fields` do not fit into obs_dim, or
-// LFD_E_INVALID_ARGUMENT for an empty or duplicate name.
-void validate_fields(const std::vector<ObsField>& fields, uint32_t obs_dim);
+// LFD_E_INVALID_ARGUMENT for an empty or duplicate name, or (strict_names, for
+// fields defined now rather than read from a file of an earlier version) a
+// name with other characters than letters, digits and _ . : - [ ].
+bool is_field_name_char(char c);
+void validate_fields(const std::vector<ObsField>& fields, uint32_t obs_dim,
+                     bool strict_names = true);
 
 // Index of the field called `name` or -1.
 int find_field(const std::vector<ObsField>& fields, const std::string& name);

@@ -115,7 +115,7 @@ void check_action_space(const ActionSpace& s, const char* what, lfd_status code)
 void check_fields(const std::vector<ObsField>& fields, uint32_t obs_dim, const char* what,
                   lfd_status code) {
   try {
-    validate_fields(fields, obs_dim);
+    validate_fields(fields, obs_dim, /*strict_names=*/false);  // files keep their names
   } catch (const Error& e) {
     throw Error(code, strformat("%s: %s", what, e.what()));
   }

@@ -156,6 +156,13 @@ TEST_F(MappingTest, SyntaxErrorsNameTheLine) {
   EXPECT_NE(refuse("action push\n").find("no 'obs' line"), std::string::npos);
   EXPECT_NE(refuse("obs a qpos slider\n").find("no 'action' line"), std::string::npos);
   EXPECT_NE(refuse("obs a qpos slider extra\naction push\n").find("line 1"), std::string::npos);
+  // Issue 18, finding 9: a setting given twice is refused, not "last wins".
+  EXPECT_NE(refuse("obs a qpos slider\naction push\nhorizon 10\nhorizon 20\n")
+                .find("line 4: horizon is given again (first on line 3)"),
+            std::string::npos);
+  EXPECT_NE(refuse("obs a qpos slider\naction push\nframe_skip 2\nframe_skip 2\n")
+                .find("frame_skip is given again"),
+            std::string::npos);
 }
 
 TEST_F(MappingTest, AllActuatorsUnlimitedBoundsAndCtrlObservation) {

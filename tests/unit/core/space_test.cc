@@ -51,5 +51,21 @@ TEST(FieldsTest, FieldsMustFitAndBeNamedOnce) {
   EXPECT_EQ(find_field({{"a", 0, 1}}, "goal"), -1);
 }
 
+// Issue 18, finding 9: field names defined now use a small character set (a
+// name with '/' or ';' would collide with paths and config text); names read
+// from files of earlier versions are kept as they are.
+TEST(FieldsTest, NewFieldNamesUseLettersDigitsAndAFewMarks) {
+  EXPECT_EQ(code_of([] { validate_fields({{"joint:0:1.pos", 0, 1}, {"q[2]", 1, 1}}, 2); }),
+            LFD_OK);
+  for (const char* bad : {"a/b", "a;b", "a b", "a=b", "a&b", "a,b"}) {
+    const std::string name = bad;
+    EXPECT_EQ(code_of([&] { validate_fields({{name, 0, 1}}, 1); }), LFD_E_INVALID_ARGUMENT)
+        << bad;
+    EXPECT_EQ(code_of([&] { validate_fields({{name, 0, 1}}, 1, /*strict_names=*/false); }),
+              LFD_OK)
+        << bad;
+  }
+}
+
 }  // namespace
 }  // namespace lfd
