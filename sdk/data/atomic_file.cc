@@ -20,6 +20,33 @@ namespace {
 std::atomic<int64_t> g_fault_after{-1};
 std::atomic<int> g_fault_errno{0};
 std::atomic<uint64_t> g_temp_counter{0};
+constexpr int kIoSteps = 8;
+std::atomic<int> g_step_fault[kIoSteps] = {};  // errno to inject once, 0 none
+std::atomic<size_t> g_short_io{0};
+
+// An injected failure of `step` (testing::set_io_fault): sets errno and
+// returns true once.
+bool injected(testing::IoStep step) {
+  const int e = g_step_fault[static_cast<int>(step)].exchange(0);
+  if (e == 0) return false;
+  errno = e;
+  return true;
+}
+size_t short_chunk(size_t n) {
+  const size_t s = g_short_io.load();
+  return s != 0 && n > s ? s : n;
+}
+int checked_fsync(int fd) {
+  for (;;) {
+    if (injected(testing::IoStep::kFsync)) {
+      if (errno == EINTR) continue;
+      return -1;
+    }
+    const int r = ::fsync(fd);
+    if (r != 0 && errno == EINTR) continue;
+    return r;
+  }
+}
 
 std::string dir_of(const std::string& path) {
   const size_t slash = path.find_last_of('/');
@@ -47,6 +74,11 @@ bool write_all(int fd, const uint8_t* p, size_t n) {
       const size_t left = static_cast<size_t>(fault_after - static_cast<int64_t>(written));
       if (chunk > left) chunk = left;
     }
+    chunk = short_chunk(chunk);
+    if (injected(testing::IoStep::kWrite)) {
+      if (errno == EINTR) continue;
+      return false;
+    }
     const ssize_t w = ::write(fd, p + written, chunk);
     if (w < 0) {
       if (errno == EINTR) continue;
@@ -71,6 +103,7 @@ int open_unique_temp(const std::string& dir, const std::string& base, std::strin
     *tmp_path = strformat("%s/.%s.tmp-%ld-%016llx", dir.c_str(), base.substr(0, 200).c_str(),
                           static_cast<long>(getpid()), static_cast<unsigned long long>(stamp));
     // 0666 & ~umask, like any other file the host creates.
+    if (injected(testing::IoStep::kOpenTemp)) return -1;
     const int fd = ::open(tmp_path->c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0 || errno != EEXIST) return fd;
   }
@@ -118,6 +151,13 @@ void set_write_fault(int64_t fail_after_bytes, int err) {
   g_fault_errno.store(err);
   g_fault_after.store(fail_after_bytes < 0 ? -1 : fail_after_bytes);
 }
+void set_io_fault(IoStep step, int err) { g_step_fault[static_cast<int>(step)].store(err); }
+void set_short_io(size_t short_bytes) { g_short_io.store(short_bytes); }
+void clear_io_faults() {
+  for (auto& f : g_step_fault) f.store(0);
+  g_short_io.store(0);
+  set_write_fault(-1, 0);
+}
 }  // namespace testing
 
 void write_file_atomic(const std::string& requested, const void* data, size_t size) {
@@ -141,15 +181,19 @@ void write_file_atomic(const std::string& requested, const void* data, size_t si
   const char* step = nullptr;
   if (!write_all(fd, static_cast<const uint8_t*>(data), size)) {
     step = "write";
-  } else if (::fsync(fd) != 0) {
+  } else if (checked_fsync(fd) != 0) {
     step = "fsync";
   }
   int e = errno;
-  if (::close(fd) != 0 && step == nullptr) {
+  const bool close_injected = injected(testing::IoStep::kClose);
+  const int injected_errno = errno;
+  const int closed = ::close(fd);  // always: the descriptor must not leak
+  if (step == nullptr && (close_injected || closed != 0)) {
     step = "close";
-    e = errno;
+    e = close_injected ? injected_errno : errno;
   }
-  if (step == nullptr && ::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (step == nullptr &&
+      (injected(testing::IoStep::kRename) || ::rename(tmp.c_str(), path.c_str()) != 0)) {
     step = "rename";
     e = errno;
   }
@@ -162,7 +206,7 @@ void write_file_atomic(const std::string& requested, const void* data, size_t si
   // systems refuse fsync on a directory (EINVAL): nothing more can be done.
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
-    const int r = ::fsync(dfd);
+    const int r = injected(testing::IoStep::kDirFsync) ? -1 : ::fsync(dfd);
     e = errno;
     ::close(dfd);
     if (r != 0 && e != EINVAL && e != EROFS)
@@ -175,7 +219,9 @@ std::vector<uint8_t> read_file(const std::string& path) {
   if (path.empty()) fail(LFD_E_INVALID_ARGUMENT, "file path is empty");
   // O_NONBLOCK: opening a FIFO without a writer must not wait; anything but
   // a regular file is refused below, and regular files ignore the flag.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  const int fd = injected(testing::IoStep::kOpenRead)
+                     ? -1
+                     : ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
     const int e = errno;
     fail(LFD_E_IO, "cannot open '%s': %s", path.c_str(), std::strerror(e));
@@ -206,7 +252,9 @@ std::vector<uint8_t> read_file(const std::string& path) {
   }
   size_t got = 0;
   while (got < out.size()) {
-    const ssize_t r = ::read(fd, out.data() + got, out.size() - got);
+    const ssize_t r = injected(testing::IoStep::kRead)
+                          ? -1
+                          : ::read(fd, out.data() + got, short_chunk(out.size() - got));
     if (r < 0) {
       if (errno == EINTR) continue;
       const int e = errno;

@@ -30,6 +30,16 @@ namespace testing {
 // temporary file, writes fail with errno `err` (e.g. ENOSPC). A negative
 // value switches the fault off. Process-wide; not for production use.
 void set_write_fault(int64_t fail_after_bytes, int err);
+
+// Test hooks for I/O-failure injection (process-wide; not for production):
+// the next call of `step` fails with errno `err` once. EINTR is a signal
+// that interrupted the call: write, read and fsync are retried. With short
+// I/O on, every write and read moves at most `short_bytes` bytes per call
+// (as a pipe or a network file system may), which must change nothing.
+enum class IoStep { kOpenTemp, kWrite, kFsync, kClose, kRename, kDirFsync, kOpenRead, kRead };
+void set_io_fault(IoStep step, int err);
+void set_short_io(size_t short_bytes);  // 0: off
+void clear_io_faults();
 }  // namespace testing
 
 }  // namespace lfd
