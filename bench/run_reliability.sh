@@ -9,7 +9,8 @@
 # - the counts of the fault loops that run in the test suite: I/O faults
 #   injected into saves (tests/unit/data/io_fault_test.cc), SIGKILLs survived by
 #   saves (tests/files/kill_test.cc), mutated checkpoints with valid checksums
-#   (tests/unit/learners/golden_checkpoint_test.cc), each run here and its
+#   (tests/unit/learners/golden_checkpoint_test.cc), allocation failures
+#   (tests/oom/oom_injection_test.cc), each run here and its
 #   printed count quoted;
 # - libFuzzer executions, when a fuzz build exists (scripts/run_fuzz.sh).
 set -euo pipefail
@@ -21,7 +22,7 @@ log() { echo "run_reliability: $*" >&2; }
 
 log "building in $BUILD"
 cmake --build "$BUILD" -j"$(nproc)" --target bench_capi_soak_bench lfd_capi_tests lfd_data_tests \
-  lfd_learners_tests >/dev/null
+  lfd_learners_tests lfd_oom_tests >/dev/null
 TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 
@@ -36,6 +37,7 @@ log "fault loops"
 IO="$(count lfd_data_tests 'IoFaults.*' 'I/O faults injected')"
 KILL="$(count lfd_capi_tests 'KillTest.*' 'kill test:')"
 MUT="$(count lfd_learners_tests 'GoldenCheckpoint.MutatedPayloads*' 'mutated checkpoints:')"
+OOM="$(count lfd_oom_tests 'OomInjection.*' 'allocation failures injected')"
 
 FUZZ="no fuzz build here (scripts/run_fuzz.sh builds build/fuzz with clang-14): not measured."
 if [[ -d $ROOT/build/fuzz ]]; then
@@ -64,6 +66,6 @@ fi
   echo "- Kill test (\`KillTest.*\`): $KILL."
   echo "- Mutated checkpoints with recomputed checksums (\`GoldenCheckpoint.MutatedPayloads*\`): $MUT."
   echo "- libFuzzer: $FUZZ"
-  echo "- Allocation-failure injection: not built yet (issue 18 lists it as remaining)."
+  echo "- Allocation-failure injection (\`OomInjection.*\`, the n-th operator new fails, n = 1, 2, ... until the call succeeds, over config, env, record, dataset save/load, learner create/add/train/export, policy load/act and eval): $OOM; each failure is LFD_E_OUT_OF_MEMORY naming the call. Eigen's buffers (malloc) are not counted."
 } >"$OUT"
 log "wrote $OUT"

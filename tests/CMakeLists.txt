@@ -54,6 +54,14 @@ if(LFD_CAPI_TEST_SOURCES)
   target_compile_definitions(lfd_capi_tests PRIVATE LFD_FAKE_ADAPTER_DIR="${fake_dir}")
 endif()
 
+# Allocation-failure injection through the C ABI: its own binary, because it
+# replaces the global operator new (tests/oom/oom_injection_test.cc).
+add_executable(lfd_oom_tests ${CMAKE_CURRENT_SOURCE_DIR}/oom/oom_injection_test.cc)
+target_link_libraries(lfd_oom_tests PRIVATE lfd GTest::gtest_main Threads::Threads)
+target_compile_options(lfd_oom_tests PRIVATE ${LFD_WARNINGS})
+set_target_properties(lfd_oom_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
+gtest_discover_tests(lfd_oom_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS capi)
+
 # Adapter tests: tests/<adapter>/*_test.cc link the adapter's implementation
 # library (internal classes) and liblfd.so; liblfd finds liblfd_<adapter>.so
 # beside itself in build/lib for the tests that go through lfd_env_create.

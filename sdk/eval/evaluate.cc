@@ -145,10 +145,10 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
     uint64_t mix_eps = episode_seed ^ 0x6C6664657073ull;  // and the epsilon stream from both
     Rng eps_rng(splitmix64(mix_eps));
     env.reset(episode_seed, obs.data());
-    ds.begin_episode(opt.quality_level);
-    ds.set_open_episode_source(source);
     uint32_t flags = 0, t = 0;
+    ds.begin_episode(opt.quality_level);
     try {
+      ds.set_open_episode_source(source);  // allocates: inside the try
       while (t < limit) {
         // At random_prob = 1 every action is replaced: neither the policy nor
         // the expert is asked (the env may have neither).
