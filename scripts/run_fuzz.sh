@@ -38,4 +38,13 @@ for kind in dataset policy checkpoint; do
     status=1
   fi
 done
+# Random sequences of public calls (tests/fuzz/api_sequence_fuzz.cc): no seed
+# corpus, the programs grow from nothing.
+echo "== api_sequence_fuzz for ${seconds}s"
+mkdir -p "$bin/work/api"
+if ! "$bin/api_sequence_fuzz" -max_total_time="$seconds" -rss_limit_mb=2048 -max_len=4096 \
+    -timeout=10 -print_final_stats=1 -artifact_prefix="$artifacts/api-" "$bin/work/api" 2>&1 |
+    tail -n 25; then
+  status=1
+fi
 exit "$status"

@@ -73,11 +73,15 @@ inline void require_struct(const void* p, uint32_t struct_size, size_t v1_size,
 
 // Output structs grow by appending fields. Each one's size at 1.0 (its last
 // 1.0 field's end): every caller since 1.0 passes at least this much.
+// (inline: without it each explicit specialization is a definition in every
+// file that includes this header, which a static link of several such files
+// refuses.)
 template <typename T>
-constexpr size_t kOutStructV1Size = 0;
+inline constexpr size_t kOutStructV1Size = 0;
 #define LFD_OUT_STRUCT_V1(T, last) \
   template <>                      \
-  constexpr size_t kOutStructV1Size<T> = offsetof(T, last) + sizeof(static_cast<T*>(nullptr)->last)
+  inline constexpr size_t kOutStructV1Size<T> =                                                  \
+      offsetof(T, last) + sizeof(static_cast<T*>(nullptr)->last)
 LFD_OUT_STRUCT_V1(struct lfd_dataset_info, success_rate);
 LFD_OUT_STRUCT_V1(lfd_level_info, mean_length);
 LFD_OUT_STRUCT_V1(lfd_episode_info, episode_return);

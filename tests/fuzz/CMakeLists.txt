@@ -15,6 +15,19 @@ foreach(t ${LFD_FUZZ_TARGETS})
   set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
 endforeach()
 
+# Random sequences of public calls: the C boundary's sources compiled into the
+# target (a shared liblfd would hide its code from the static instrumentation
+# the fuzzer needs), over the static libraries.
+add_executable(api_sequence_fuzz api_sequence_fuzz.cc ${LFD_CAPI_SOURCES})
+target_include_directories(api_sequence_fuzz PRIVATE ${CMAKE_SOURCE_DIR}/include
+                           ${CMAKE_SOURCE_DIR}/sdk ${LFD_GEN_DIR})
+target_link_libraries(api_sequence_fuzz PRIVATE lfd_learners)
+add_dependencies(api_sequence_fuzz lfd_schemas)
+target_compile_options(api_sequence_fuzz PRIVATE ${LFD_WARNINGS} -fsanitize=fuzzer,address,undefined)
+target_link_options(api_sequence_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+set_target_properties(api_sequence_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+list(APPEND LFD_FUZZ_TARGETS api_sequence_fuzz)
+
 # Writes the seed corpora (golden files plus small generated files).
 add_executable(lfd_fuzz_seeds fuzz_seeds.cc)
 target_link_libraries(lfd_fuzz_seeds PRIVATE lfd_data)
