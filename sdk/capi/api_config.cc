@@ -1,4 +1,6 @@
 // lfd_config_*.
+#include <memory>
+
 #include "capi/boundary.h"
 #include "core/config.h"
 
@@ -10,8 +12,10 @@ extern "C" {
 LFD_API lfd_status lfd_config_create(lfd_config** out) {
   return guard("lfd_config_create", [&] {
     require_arg(out, "out");
-    auto* c = new Config();
-    *out = reinterpret_cast<lfd_config*>(register_typed(Kind::kConfig, c));
+    // Owned until registered: a registration that fails (out of memory) frees it.
+    auto c = std::make_unique<Config>();
+    *out = reinterpret_cast<lfd_config*>(register_typed(Kind::kConfig, c.get()));
+    c.release();
   });
 }
 
