@@ -13,7 +13,7 @@ set(LFD_PYTHON_TIMEOUT 180)
 if(LFD_SANITIZE)
   # A sanitized Debug build runs the CLI several times slower: every subprocess
   # timeout in the tests (tests/python/_common.py) and ctest's own grow with it.
-  list(APPEND LFD_PYTHON_ENV "LFD_TEST_TIMEOUT_SCALE=5")
+  list(APPEND LFD_PYTHON_ENV "LFD_TEST_TIMEOUT_SCALE=5" "LFD_TEST_SANITIZED=1")
   set(LFD_PYTHON_TIMEOUT 900)
   # python3 is not instrumented: the sanitizer runtimes must be loaded first,
   # and Python's own allocations at exit are not lfd's leaks.

@@ -5,6 +5,7 @@ Environment (set by tests/python/CMakeLists.txt under ctest):
   LFD_CLI      path of the lfd executable (else the newest build/*/bin/lfd)
   LFD_TEST_TIMEOUT_SCALE  multiplies every subprocess timeout (the asan preset sets it:
                a sanitized build runs several times slower)
+  LFD_TEST_SANITIZED  1 in a sanitized build (smaller budgets where a test says so)
 """
 
 import os
@@ -31,6 +32,10 @@ CLI = _find_cli()
 import subprocess  # noqa: E402
 import tempfile  # noqa: E402
 import unittest  # noqa: E402
+
+
+# A sanitized build (the asan preset): slow, so some tests use smaller budgets.
+SANITIZED = os.environ.get("LFD_TEST_SANITIZED") == "1"
 
 
 def scaled_timeout(seconds):

@@ -6,7 +6,7 @@ import pty
 import subprocess
 import unittest
 
-from _common import CLI, CliTestCase, run_cli as run, scaled_timeout
+from _common import CLI, SANITIZED, CliTestCase, run_cli as run, scaled_timeout
 
 ENV = "builtin:point_reach"
 
@@ -41,16 +41,21 @@ class CliTest(CliTestCase):
             self.assertEqual(proc.stdout, "")
 
     def test_quickstart_prints_the_table(self):
-        proc = run("quickstart", timeout=60)
+        # Under the sanitizers (about 30x slower) the same code path runs on a small budget
+        # and the table's shape is checked; the outcome of the default run is the release
+        # build's to check.
+        small = ["--episodes", "2", "--eval-episodes", "3", "--steps", "100"] if SANITIZED else []
+        proc = run("quickstart", *small, timeout=60)
         self.assertOk(proc)
         for row in ("demonstrator level 0", "demonstrator level 1", "demonstrator level 2",
                     "learned: bc", "level 0 only", "learned: w-bc", "learned: sprinql"):
             self.assertIn(row, proc.stdout)
-        # SPRINQL reaches the flag from these demonstrations; BC on all of them does not.
-        line = {key: next(l for l in proc.stdout.splitlines() if key in l)
-                for key in ("learned: sprinql", "all levels alike")}
-        self.assertIn("100.0%", line["learned: sprinql"])
-        self.assertIn(" 0.0%", line["all levels alike"])
+        if not SANITIZED:
+            # SPRINQL reaches the flag from these demonstrations; BC on all of them does not.
+            line = {key: next(l for l in proc.stdout.splitlines() if key in l)
+                    for key in ("learned: sprinql", "all levels alike")}
+            self.assertIn("100.0%", line["learned: sprinql"])
+            self.assertIn(" 0.0%", line["all levels alike"])
         self.assertIn("success", proc.stdout)
         self.assertIn("\u00b1", proc.stdout)
         self.assertIn("Saved nothing", proc.stdout)
