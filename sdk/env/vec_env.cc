@@ -71,19 +71,43 @@ void ParallelFor::run(uint32_t n, const std::function<void(uint32_t, uint32_t)>&
     fn(0, n);
     ++serial_calls_;
   }
-  if (++block_calls_ < kBlockCalls) return;
-  block_calls_ = 0;
-  const double per_call =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - block_start_).count() /
-      kBlockCalls;
+  ++block_calls_;
   const int m = block_mode_;
+  const int other = 1 - m;
+  double elapsed = -1;
+  if (probing_) {
+    // A probe of the slower mode stops as soon as it has cost four blocks of
+    // the faster one: on a busy machine a single pooled call can wait a whole
+    // time slice for a descheduled worker.
+    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - block_start_).count();
+    if (block_calls_ < kBlockCalls && elapsed < 4.0 * kBlockCalls * seconds_per_call_[other])
+      return;
+  } else if (block_calls_ < kBlockCalls) {
+    return;
+  }
+  if (elapsed < 0)
+    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - block_start_).count();
+  const double per_call = elapsed / block_calls_;
+  block_calls_ = 0;
   const int best_before = seconds_per_call_[1] < seconds_per_call_[0] ? 1 : 0;
-  seconds_per_call_[m] = timed_[m] && !probing_ ? 0.5 * seconds_per_call_[m] + 0.5 * per_call
-                                                : per_call;
+  if (probing_) recent_count_[m] = recent_next_[m] = 0;
+  recent_[m][recent_next_[m]] = per_call;
+  recent_next_[m] = (recent_next_[m] + 1) % kRecent;
+  recent_count_[m] = std::min(recent_count_[m] + 1, kRecent);
+  seconds_per_call_[m] = *std::min_element(recent_[m], recent_[m] + recent_count_[m]);
   timed_[m] = true;
   if (probing_) {
     const int best_after = seconds_per_call_[1] < seconds_per_call_[0] ? 1 : 0;
-    probe_interval_ = best_after == best_before ? std::min(probe_interval_ * 2, 256u) : 8u;
+    if (best_after != best_before) {
+      probe_interval_ = 8;
+    } else {
+      // The choice holds: probe again after twice as many blocks, and at
+      // least after enough that probes cost under 2% of the time.
+      const double block_time = kBlockCalls * seconds_per_call_[best_after];
+      const double needed = block_time > 0 ? elapsed / (0.02 * block_time) : 0;
+      probe_interval_ = static_cast<uint32_t>(std::min<double>(
+          kMaxProbeInterval, std::max<double>(2.0 * probe_interval_, needed)));
+    }
     blocks_since_probe_ = 0;
   } else if (timed_[0] && timed_[1]) {
     ++blocks_since_probe_;

@@ -41,12 +41,15 @@ class ParallelFor {
   // The pool is never slower than the calling thread alone, give or take
   // the probes: it times blocks of kBlockCalls calls run on the caller alone
   // and blocks run on the whole pool, uses the faster, and re-times the
-  // other now and then (after 8 blocks, doubling up to 256 while the choice
-  // holds, back to 8 when it flips). On a busy machine, or with steps too
-  // cheap for a hand-off to pay, that is the caller alone.
+  // other now and then (after 8 blocks, then twice as many each time the
+  // choice holds, and never so often that probes cost over 2% of the time;
+  // back to 8 when it flips). A probe of the slower mode ends once it has
+  // cost four blocks of the faster. On a busy machine, or with steps too
+  // cheap for a hand-off to pay, the faster is the caller alone.
   void run(uint32_t n, const std::function<void(uint32_t, uint32_t)>& fn);
 
   static constexpr uint32_t kBlockCalls = 16;
+  static constexpr uint32_t kMaxProbeInterval = 1u << 20;  // blocks
   // Calls run on the whole pool / on the caller alone so far (for tests and
   // benchmarks).
   uint64_t pooled_calls() const { return pooled_calls_; }
@@ -58,7 +61,13 @@ class ParallelFor {
   void run_pooled(uint32_t n, const std::function<void(uint32_t, uint32_t)>& fn);
 
   // The adaptive choice (only the calling thread touches these).
-  double seconds_per_call_[2] = {0, 0};  // [0]: caller alone, [1]: pool
+  // Per mode ([0]: caller alone, [1]: pool): the seconds per call of its
+  // last kRecent blocks, and their minimum, which a stray interrupt or page
+  // fault in one block does not move. A probe restarts its mode's record.
+  static constexpr int kRecent = 4;
+  double recent_[2][kRecent] = {};
+  int recent_count_[2] = {0, 0}, recent_next_[2] = {0, 0};
+  double seconds_per_call_[2] = {0, 0};
   bool timed_[2] = {false, false};
   int block_mode_ = 0;
   bool probing_ = false;
