@@ -147,12 +147,20 @@ run_one() {  # task n method seed
   local load0
   load0="$(cut -d' ' -f1 /proc/loadavg)"
   # shellcheck disable=SC2086
-  "$RUN" $args --demos "$data" --env "mujoco:$task" --episodes 30 --eval-seed 1000000 \
+  # A run that fails or is killed leaves no result file (only its checkpoint,
+  # from which the next invocation resumes): the result is written aside and
+  # moved into place once complete.
+  if ! "$RUN" $args --demos "$data" --env "mujoco:$task" --episodes 30 --eval-seed 1000000 \
     --label "$m" --checkpoint "$WORK/ckpt/${task}_n${n}_${m}_s$seed.lfdc" \
-    --checkpoint-every 5000 >"$out.tmp"
+    --checkpoint-every 5000 >"$out.tmp"; then
+    echo "failed $task n$n $m s$seed" >&2
+    rm -f "$out.tmp"
+    return 1
+  fi
   /usr/bin/python3 -c 'import json,sys; r=json.loads(open(sys.argv[1]).read()); r.update(task=sys.argv[2], n=int(sys.argv[3]), method=sys.argv[4], seed=int(sys.argv[5]), commit=sys.argv[6], tree_clean=sys.argv[7]=="true", load=[float(sys.argv[8]), float(open("/proc/loadavg").read().split()[0])], cpu=open("/proc/cpuinfo").read().split("model name")[1].split("\n")[0].split(":", 1)[1].strip()); print(json.dumps(r))' \
-    "$out.tmp" "$task" "$n" "$m" "$seed" "$COMMIT" "$CLEAN" "$load0" >"$out"
-  rm -f "$out.tmp"
+    "$out.tmp" "$task" "$n" "$m" "$seed" "$COMMIT" "$CLEAN" "$load0" >"$out.part" &&
+    mv "$out.part" "$out"
+  rm -f "$out.tmp" "$out.part"
   echo "done $task n$n $m s$seed: $(cat "$out" | /usr/bin/python3 -c 'import json,sys; r=json.load(sys.stdin); print("return %.1f success %.2f, %.0f s" % (r["return"], r["success"], r["wall_s"]))')"
 }
 export -f run_one dataset method_args common_curve wbc_weights levels_of sizes_of goal_task
