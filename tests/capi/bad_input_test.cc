@@ -328,16 +328,8 @@ int32_t host_step(const float* act, float* obs, float* r, uint32_t* flags, void*
 void host_destroy(void* user) { static_cast<HostEnv*>(user)->destroyed++; }
 
 lfd_env_callbacks host_callbacks() {
-  lfd_env_callbacks cb;
-  std::memset(&cb, 0, sizeof cb);
-  cb.struct_size = sizeof cb;
-  cb.obs_dim = 1;
-  cb.act_dim = 1;
-  cb.action_kind = LFD_SPACE_BOX;
-  cb.horizon = 10;
-  cb.name = "host";
-  cb.reset = host_reset;
-  cb.step = host_step;
+  lfd_env_callbacks cb =
+      lfd_test::box_env_callbacks(1, 1, 10, /*bounded=*/false, "host", host_reset, host_step);
   cb.destroy = host_destroy;
   return cb;
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -46,6 +47,32 @@ class TempDir {
  private:
   std::string path_;
 };
+
+// Host callbacks of a box env with `name`, `reset` and `step`, actions in
+// [-1, 1] when `bounded` (act_dim <= 4 then), every other member zero: the
+// tests add what they need (a destroy, an expert, state calls).
+inline lfd_env_callbacks box_env_callbacks(
+    uint32_t obs_dim, uint32_t act_dim, uint32_t horizon, bool bounded, const char* name,
+    int32_t (*reset)(uint64_t, float*, void*),
+    int32_t (*step)(const float*, float*, float*, uint32_t*, void*)) {
+  static const float kLow[4] = {-1, -1, -1, -1}, kHigh[4] = {1, 1, 1, 1};
+  lfd_env_callbacks cb;
+  std::memset(&cb, 0, sizeof cb);
+  cb.struct_size = sizeof cb;
+  cb.obs_dim = obs_dim;
+  cb.act_dim = act_dim;
+  cb.action_kind = LFD_SPACE_BOX;
+  cb.horizon = horizon;
+  if (bounded) {
+    EXPECT_LE(act_dim, 4u);
+    cb.action_low = kLow;
+    cb.action_high = kHigh;
+  }
+  cb.name = name;
+  cb.reset = reset;
+  cb.step = step;
+  return cb;
+}
 
 // A dataset with a few expert episodes of builtin:point_reach.
 inline lfd_dataset* point_reach_demos(uint32_t episodes, float noise = 0.0f, int32_t level = 0) {

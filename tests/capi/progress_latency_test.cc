@@ -46,19 +46,8 @@ int32_t slow_expert(const float*, float* act, void*) {
 }
 
 lfd_env* make_slow_env(SlowEnv* e, uint32_t horizon) {
-  static const float lo = -1.0f, hi = 1.0f;
-  lfd_env_callbacks cb;
-  std::memset(&cb, 0, sizeof cb);
-  cb.struct_size = sizeof cb;
-  cb.obs_dim = 1;
-  cb.act_dim = 1;
-  cb.action_kind = LFD_SPACE_BOX;
-  cb.horizon = horizon;
-  cb.action_low = &lo;
-  cb.action_high = &hi;
-  cb.name = "slow";
-  cb.reset = slow_reset;
-  cb.step = slow_step;
+  lfd_env_callbacks cb =
+      lfd_test::box_env_callbacks(1, 1, horizon, /*bounded=*/true, "slow", slow_reset, slow_step);
   cb.expert_act = slow_expert;
   lfd_env* env = nullptr;
   EXPECT_EQ(lfd_env_create_callbacks(&cb, e, &env), LFD_OK) << lfd_last_error();

@@ -88,18 +88,8 @@ int32_t nan_step(const float*, float* obs, float* reward, uint32_t* flags, void*
 }
 
 TEST(Record, SimulationFailuresAreCountedInTheMessageWhenAttemptsRunOut) {
-  lfd_env_callbacks cb;
-  std::memset(&cb, 0, sizeof cb);
-  cb.struct_size = sizeof cb;
-  cb.obs_dim = 1;
-  cb.act_dim = 1;
-  cb.action_kind = LFD_SPACE_BOX;
-  cb.horizon = 10;
-  static const float lo = -1.0f, hi = 1.0f;
-  cb.action_low = &lo;
-  cb.action_high = &hi;
-  cb.reset = nan_reset;
-  cb.step = nan_step;
+  lfd_env_callbacks cb =
+      lfd_test::box_env_callbacks(1, 1, 10, /*bounded=*/true, nullptr, nan_reset, nan_step);
   int steps = 0;
   lfd_env* env = nullptr;
   lfd_dataset* ds = nullptr;

@@ -40,17 +40,8 @@ int32_t wrapper_step(const float* act, float* obs_out, float* reward_out, uint32
 }
 
 lfd_env_callbacks wrapper_callbacks(uint32_t obs_dim) {
-  lfd_env_callbacks cb;
-  std::memset(&cb, 0, sizeof cb);
-  cb.struct_size = sizeof cb;
-  cb.obs_dim = obs_dim;
-  cb.act_dim = 2;
-  cb.action_kind = LFD_SPACE_BOX;
-  cb.horizon = 50;
-  cb.name = "wrapper";
-  cb.reset = wrapper_reset;
-  cb.step = wrapper_step;
-  return cb;
+  return lfd_test::box_env_callbacks(obs_dim, 2, 50, /*bounded=*/false, "wrapper", wrapper_reset,
+                                     wrapper_step);
 }
 
 class Reentry : public ::testing::TestWithParam<uint32_t> {};
