@@ -1,6 +1,5 @@
 #include "data/atomic_file.h"
 
-#include <dirent.h>
 #include <gtest/gtest.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -19,19 +18,8 @@ namespace lfd {
 namespace {
 
 using test::expect_error;
+using test::list_dir;
 using test::TempDir;
-
-std::vector<std::string> list_dir(const std::string& dir) {
-  std::vector<std::string> out;
-  DIR* d = opendir(dir.c_str());
-  if (!d) return out;
-  while (dirent* e = readdir(d)) {
-    const std::string n = e->d_name;
-    if (n != "." && n != "..") out.push_back(n);
-  }
-  closedir(d);
-  return out;
-}
 
 std::vector<uint8_t> bytes(size_t n, uint8_t seed) {
   std::vector<uint8_t> v(n);

@@ -2,6 +2,7 @@
 #ifndef LFD_TESTS_UNIT_DATA_DATA_TEST_UTIL_H_
 #define LFD_TESTS_UNIT_DATA_DATA_TEST_UTIL_H_
 
+#include <dirent.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -17,6 +18,19 @@
 
 namespace lfd {
 namespace test {
+
+// The names in a directory, without "." and "..".
+inline std::vector<std::string> list_dir(const std::string& dir) {
+  std::vector<std::string> out;
+  DIR* d = opendir(dir.c_str());
+  if (!d) return out;
+  while (dirent* e = readdir(d)) {
+    const std::string n = e->d_name;
+    if (n != "." && n != "..") out.push_back(n);
+  }
+  closedir(d);
+  return out;
+}
 
 // Runs f, expects an lfd::Error with `code` whose message contains `part`.
 template <typename F>

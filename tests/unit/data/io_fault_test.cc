@@ -3,7 +3,6 @@
 // every file kind, leaves the old file byte-identical and no temporary, and
 // the message names the step; EINTR and short writes and reads change
 // nothing; a failing open or read of a load is LFD_E_IO naming the file.
-#include <dirent.h>
 #include <gtest/gtest.h>
 
 #include <cerrno>
@@ -22,20 +21,9 @@ namespace lfd {
 namespace {
 
 using test::expect_error;
+using test::list_dir;
 using test::TempDir;
 using testing::IoStep;
-
-std::vector<std::string> list_dir(const std::string& dir) {
-  std::vector<std::string> out;
-  DIR* d = opendir(dir.c_str());
-  if (!d) return out;
-  while (dirent* e = readdir(d)) {
-    const std::string n = e->d_name;
-    if (n != "." && n != "..") out.push_back(n);
-  }
-  closedir(d);
-  return out;
-}
 
 struct FaultsOff {
   ~FaultsOff() { testing::clear_io_faults(); }
