@@ -121,13 +121,20 @@ const char* kind_of(mode_t mode) {
 }
 
 // The file a save replaces: `path` itself, or, when it is a symbolic link,
-// the link's final target (written through, the link kept). Refuses targets
-// that exist and are not regular files, and links to missing files.
-std::string save_target(const std::string& path) {
-  struct stat lst {};
-  if (::lstat(path.c_str(), &lst) != 0) return path;  // a new file (a bad directory: open says)
-  std::string target = path;
-  if (S_ISLNK(lst.st_mode)) {
+// the link's final target (written through, the link kept), with the mode of
+// the file it replaces, if there is one. Refuses targets that exist and are
+// not regular files, and links to missing files.
+struct SaveTarget {
+  std::string path;
+  bool exists = false;
+  mode_t mode = 0;
+};
+SaveTarget save_target(const std::string& path) {
+  SaveTarget t;
+  t.path = path;
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return t;  // a new file (a bad directory: open says)
+  if (S_ISLNK(st.st_mode)) {
     char resolved[PATH_MAX];
     if (::realpath(path.c_str(), resolved) == nullptr) {
       const int e = errno;
@@ -135,13 +142,15 @@ std::string save_target(const std::string& path) {
            "cannot write '%s': it is a symbolic link whose target cannot be resolved (%s)",
            path.c_str(), std::strerror(e));
     }
-    target = resolved;
+    t.path = resolved;
+    if (::stat(t.path.c_str(), &st) != 0) return t;
   }
-  struct stat st {};
-  if (::stat(target.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+  if (!S_ISREG(st.st_mode))
     fail(LFD_E_IO, "cannot write '%s': it is %s; lfd saves replace regular files only",
          path.c_str(), kind_of(st.st_mode));
-  return target;
+  t.exists = true;
+  t.mode = st.st_mode;
+  return t;
 }
 
 }  // namespace
@@ -165,7 +174,8 @@ void write_file_atomic(const std::string& requested, const void* data, size_t si
   if (requested.back() == '/')
     fail(LFD_E_INVALID_ARGUMENT, "file path '%s' names a directory", requested.c_str());
   if (data == nullptr && size != 0) fail(LFD_E_INVALID_ARGUMENT, "data to write is NULL");
-  const std::string path = save_target(requested);
+  const SaveTarget target = save_target(requested);
+  const std::string& path = target.path;
   const std::string dir = dir_of(path);
   std::string tmp;
   const int fd = open_unique_temp(dir, base_of(path), &tmp);
@@ -175,9 +185,7 @@ void write_file_atomic(const std::string& requested, const void* data, size_t si
          dir.c_str(), std::strerror(e));
   }
   // A replaced file keeps its permission bits.
-  struct stat old_st {};
-  if (::stat(path.c_str(), &old_st) == 0 && S_ISREG(old_st.st_mode))
-    (void)::fchmod(fd, old_st.st_mode & 07777);
+  if (target.exists) (void)::fchmod(fd, target.mode & 07777);
   const char* step = nullptr;
   if (!write_all(fd, static_cast<const uint8_t*>(data), size)) {
     step = "write";
