@@ -83,6 +83,13 @@ VecEnv& ActorCriticLearner::begin_iteration() {
   return vec;
 }
 
+void ActorCriticLearner::collect_rollout(VecEnv& vec, rl::RolloutEpisodes* eps,
+                                         ProgressReporter& progress) {
+  collector_.collect(vec, ac_, iteration_, rng_, &buf_, eps,
+                     [&](uint64_t done) { progress.report(steps_ + done); });
+  buf_.compute_advantages(set_.gamma, set_.lambda);
+}
+
 TrainReport ActorCriticLearner::end_iteration(const CurveRow& row, double loss,
                                               ProgressReporter& progress) {
   try {

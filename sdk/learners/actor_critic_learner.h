@@ -78,6 +78,10 @@ class ActorCriticLearner : public Learner {
   // The start of every iteration: LFD_E_STATE without an env, prepare(), the
   // env copies bound, the curve's clock running. Returns the vector env.
   VecEnv& begin_iteration();
+  // The iteration's rollout into buf_ (its episodes into *eps) and its
+  // advantages, reporting progress (and honouring a cancel) about every
+  // 100 ms within the rollout: a rollout on a slow env takes many seconds.
+  void collect_rollout(VecEnv& vec, rl::RolloutEpisodes* eps, ProgressReporter& progress);
   // The end: the curve row recorded (its clock paused afterwards, also when
   // recording throws), progress reported; returns the report.
   TrainReport end_iteration(const CurveRow& row, double loss, ProgressReporter& progress);

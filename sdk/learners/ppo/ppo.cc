@@ -50,11 +50,7 @@ TrainReport PpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress
   rl::RolloutEpisodes eps;
   float lr = lr_;
   try {
-    // Progress (and cancellation) every ~100 ms within the rollout too: a
-    // rollout on a slow env takes many seconds.
-    collector_.collect(vec, ac_, iteration_, rng_, &buf_, &eps,
-                       [&](uint64_t done) { progress.report(steps_ + done); });
-    buf_.compute_advantages(set_.gamma, set_.lambda);
+    collect_rollout(vec, &eps, progress);
     const double frac = static_cast<double>(steps_) / static_cast<double>(set_.total_steps);
     lr = lr_linear_ ? static_cast<float>(lr_ * std::max(0.0, 1.0 - frac)) : lr_;
     last_stats_ = updater_.update(ac_, buf_, lr, rng_);

@@ -76,11 +76,7 @@ TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progres
   rl::RolloutEpisodes eps;
   TrpoIterationStats stats;
   try {
-    // Progress (and cancellation) every ~100 ms within the rollout too: a
-    // rollout on a slow env takes many seconds.
-    collector_.collect(vec, ac_, iteration_, rng_, &buf_, &eps,
-                       [&](uint64_t done) { progress.report(steps_ + done); });
-    buf_.compute_advantages(set_.gamma, set_.lambda);
+    collect_rollout(vec, &eps, progress);
 
     const rl::PolicyRef p = policy_ref();
     rl::SurrogateBatch batch;
