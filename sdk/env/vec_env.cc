@@ -52,9 +52,9 @@ void ParallelFor::run(uint32_t n, const std::function<void(uint32_t, uint32_t)>&
     // other after probe_interval_ blocks.
     const int best = seconds_per_call_[1] < seconds_per_call_[0] ? 1 : 0;
     probing_ = false;
-    if (!timed_[1]) {
+    if (recent_count_[1] == 0) {
       block_mode_ = 1;
-    } else if (!timed_[0]) {
+    } else if (recent_count_[0] == 0) {
       block_mode_ = 0;
     } else if (blocks_since_probe_ >= probe_interval_) {
       block_mode_ = 1 - best;
@@ -95,7 +95,6 @@ void ParallelFor::run(uint32_t n, const std::function<void(uint32_t, uint32_t)>&
   recent_next_[m] = (recent_next_[m] + 1) % kRecent;
   recent_count_[m] = std::min(recent_count_[m] + 1, kRecent);
   seconds_per_call_[m] = *std::min_element(recent_[m], recent_[m] + recent_count_[m]);
-  timed_[m] = true;
   if (probing_) {
     const int best_after = seconds_per_call_[1] < seconds_per_call_[0] ? 1 : 0;
     if (best_after != best_before) {
@@ -109,7 +108,7 @@ void ParallelFor::run(uint32_t n, const std::function<void(uint32_t, uint32_t)>&
           kMaxProbeInterval, std::max<double>(2.0 * probe_interval_, needed)));
     }
     blocks_since_probe_ = 0;
-  } else if (timed_[0] && timed_[1]) {
+  } else if (recent_count_[0] > 0 && recent_count_[1] > 0) {
     ++blocks_since_probe_;
   }
 }

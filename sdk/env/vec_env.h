@@ -68,7 +68,6 @@ class ParallelFor {
   double recent_[2][kRecent] = {};
   int recent_count_[2] = {0, 0}, recent_next_[2] = {0, 0};
   double seconds_per_call_[2] = {0, 0};
-  bool timed_[2] = {false, false};
   int block_mode_ = 0;
   bool probing_ = false;
   uint32_t block_calls_ = 0;
