@@ -7,7 +7,8 @@
 #   reward trains REWARD_STEPS=2000 more); TASKS_N3 / TASKS_N2 / TASKS_ABL and
 #   SEEDS_MAIN / SEEDS_OTHER narrow a run; REPORT_ONLY=1 only rewrites the table;
 #   RAW, OUT and WORK move the raw results, the table and the scratch (datasets,
-#   checkpoints) elsewhere (a smoke run: bench/smoke_sprinql.sh).
+#   checkpoints) elsewhere (a smoke run: STEPS=200 REWARD_STEPS=50 TASKS_N3=hopper
+#   SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=n3 with RAW, OUT and WORK under /tmp).
 #
 # Per task and seed: a ranked dataset from `lfd demos generate --transitions`
 # (each seed its own episodes), the expert and random references, then one run
