@@ -84,6 +84,14 @@ void Dataset::add_episode(Episode ep) {
   episodes_.push_back(std::move(ep));
 }
 
+void Dataset::replace_episode(size_t i, Episode ep) {
+  if (i >= episodes_.size())
+    fail(LFD_E_INVALID_ARGUMENT, "episode %zu does not exist (the dataset has %zu)", i,
+         episodes_.size());
+  check_episode(ep, obs_dim_, act_space_, i, false);
+  episodes_[i] = std::move(ep);
+}
+
 uint64_t Dataset::total_steps() const {
   uint64_t n = 0;
   for (const auto& ep : episodes_) n += ep.rew.size();

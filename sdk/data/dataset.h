@@ -62,6 +62,9 @@ class Dataset {
   // Appends a complete episode after checking it (dims, finiteness,
   // discrete indices); throws lfd::Error and leaves the dataset unchanged.
   void add_episode(Episode ep);
+  // Replaces episode i with ep after the same checks (LFD_E_INVALID_ARGUMENT
+  // for i out of range); unchanged on error.
+  void replace_episode(size_t i, Episode ep);
   uint64_t total_steps() const;
   // Appends every complete episode of `other` (same kind, dim and n; fields
   // and metadata of this dataset kept; bounds and env taken from `other`

@@ -23,8 +23,9 @@ void ActorCriticLearner::summarize_episodes(const rl::RolloutEpisodes& eps, doub
 
 void ActorCriticLearner::read_shared_config(ConfigReader& r, bool normalize_reward_default,
                                             uint64_t rng_salt,
-                                            std::vector<std::string> curve_columns) {
-  set_ = read_online_settings(r, normalize_reward_default);
+                                            std::vector<std::string> curve_columns,
+                                            const BcInitOptions* bc_defaults) {
+  set_ = read_online_settings(r, normalize_reward_default, bc_defaults);
   r.finish();
   check_online_settings(set_, owner_);
   resolved_ = r.resolved();
@@ -39,36 +40,42 @@ void ActorCriticLearner::set_env(Env* env) {
   envs_.set_target(env);
 }
 
-bool ActorCriticLearner::prepare_model() {
-  if (prepared_) return false;
+ActorCriticLearner::FreshModel ActorCriticLearner::build_model(const std::vector<Dataset>& demos,
+                                                               const BcInitOptions& bc,
+                                                               uint64_t seed) const {
   const EnvShape shape = EnvShape::of(env_->spec());
-  const bool bc = set_.bc_init.steps > 0;
-  if (bc)
-    check_bc_init_demos(demos_, shape.obs_dim, shape.act_space, env_->spec().name, owner_);
+  const bool clone = bc.steps > 0;
+  if (clone) check_bc_init_demos(demos, shape.obs_dim, shape.act_space, env_->spec().name, owner_);
   rl::ActorCriticSpec net = set_.net;
   net.obs_dim = shape.obs_dim;
   net.act_space = shape.act_space;
-  Rng init(set_.seed);
-  rl::ActorCritic ac(net, init);
-  rl::Collector col(set_.collector, shape.obs_dim, set_.num_envs, shape.state_dim);
-  BcInitStats stats;
-  std::string digest;
-  if (bc) {
-    const Transitions t = Transitions::from(demos_);
+  Rng init(seed);
+  FreshModel m{shape, rl::ActorCritic(net, init),
+               rl::Collector(set_.collector, shape.obs_dim, set_.num_envs, shape.state_dim),
+               BcInitStats(), std::string()};
+  if (clone) {
+    const Transitions t = Transitions::from(demos);
     // The cloned policy sees its inputs normalized as the rollouts will
     // normalize them: by statistics that start from the demonstrations.
-    if (set_.collector.normalize_obs) col.seed_obs_stats(t.obs);
+    if (set_.collector.normalize_obs) m.collector.seed_obs_stats(t.obs);
     const BcInitData d = bc_init_data(t, shape.act_space,
-                                      set_.collector.normalize_obs ? &col.obs_stats() : nullptr);
-    stats = bc_init_train(set_.bc_init, d, set_.seed, &ac, owner_);
-    digest = demos_digest(demos_);
+                                      set_.collector.normalize_obs ? &m.collector.obs_stats()
+                                                                   : nullptr);
+    m.bc = bc_init_train(bc, d, seed, &m.ac, owner_);
+    m.digest = demos_digest(demos);
   }
-  shape_ = shape;
+  return m;
+}
+
+bool ActorCriticLearner::prepare_model() {
+  if (prepared_) return false;
+  FreshModel m = build_model(demos_, set_.bc_init, set_.seed);
+  shape_ = m.shape;
   env_name_ = env_->spec().name;
-  ac_ = std::move(ac);
-  collector_ = std::move(col);
-  bc_init_ = stats;
-  bc_init_digest_ = digest;
+  ac_ = std::move(m.ac);
+  collector_ = std::move(m.collector);
+  bc_init_ = m.bc;
+  bc_init_digest_ = m.digest;
   prepared_ = true;
   return true;
 }

@@ -64,8 +64,10 @@ class ActorCriticLearner : public Learner {
   // Reads the shared keys (read_online_settings), finishes r, checks the
   // settings, keeps the resolved config, seeds the RNG with seed ^ rng_salt
   // and sets up the curve with the learner's columns.
+  // bc_defaults: see read_online_settings.
   void read_shared_config(ConfigReader& r, bool normalize_reward_default, uint64_t rng_salt,
-                          std::vector<std::string> curve_columns);
+                          std::vector<std::string> curve_columns,
+                          const BcInitOptions* bc_defaults = nullptr);
   // Builds once what the learner needs from env_ (before binding envs).
   virtual void prepare() = 0;
   // The first time: shape_, ac_ and collector_ from env_, then, with
@@ -75,6 +77,19 @@ class ActorCriticLearner : public Learner {
   // afterwards. Throws (and prepares nothing) when the demonstrations are
   // missing or do not fit the env.
   bool prepare_model();
+  // What prepare_model builds, from any demonstrations and BC options (irpo
+  // clones anew in every iteration): a model for env_ initialized from
+  // `seed`, its collector, and with bc.steps > 0 the statistics seeded with
+  // `demos` and the policy cloned from them (minibatch order from `seed`).
+  struct FreshModel {
+    EnvShape shape;
+    rl::ActorCritic ac;
+    rl::Collector collector;
+    BcInitStats bc;
+    std::string digest;  // demos_digest(demos) when cloned
+  };
+  FreshModel build_model(const std::vector<Dataset>& demos, const BcInitOptions& bc,
+                         uint64_t seed) const;
   // The start of every iteration: LFD_E_STATE without an env, prepare(), the
   // env copies bound, the curve's clock running. Returns the vector env.
   VecEnv& begin_iteration();

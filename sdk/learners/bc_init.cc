@@ -7,6 +7,7 @@
 #include "core/rng.h"
 #include "nn/adam.h"
 #include "nn/categorical.h"
+#include "nn/gaussian.h"
 #include "nn/losses.h"
 
 namespace lfd {
@@ -16,20 +17,46 @@ namespace {
 // (init, actions), so bc_init changes no other random draw.
 constexpr uint64_t kBcInitSalt = 0x3c6ef372fe94f82bull;
 
-// Loss (and, when grad is not null, dL/d(output)) of the policy output.
-double output_loss(const nn::Matrix& out, const nn::Matrix& act,
-                   const std::vector<int32_t>& labels, bool discrete, nn::Matrix* grad) {
-  if (discrete) return nn::categorical_xent(out, labels, nullptr, 0.0f, grad);
-  return nn::mse_loss(out, act, nullptr, grad);
+// Loss (and, when grad_out is not null, dL/d(output) and, for the
+// likelihood, dL/d(log_std) into *grad_log_std) of the policy output.
+double output_loss(const rl::ActorCritic& ac, const BcInitOptions& o, const nn::Matrix& out,
+                   const nn::Matrix& act, const std::vector<int32_t>& labels, bool discrete,
+                   nn::Matrix* grad_out, nn::Vector* grad_log_std) {
+  if (discrete) return nn::categorical_xent(out, labels, nullptr, 0.0f, grad_out);
+  if (o.loss == BcInitOptions::Loss::kNll)
+    return nn::gaussian_nll_loss(ac.gaussian_spec(), out, &ac.log_std(), act, nullptr,
+                                 static_cast<float>(o.entropy_coef), grad_out,
+                                 grad_log_std);
+  return nn::mse_loss(out, act, nullptr, grad_out);
+}
+
+// The columns idx[0..n) of d into xb / ab / labels.
+void gather_batch(const BcInitData& d, const uint32_t* idx, size_t n, nn::Matrix* xb,
+                  nn::Matrix* ab, std::vector<int32_t>* labels) {
+  gather_columns(d.obs, idx, n, *xb);
+  if (d.discrete) {
+    labels->resize(n);
+    for (size_t i = 0; i < n; ++i) (*labels)[i] = d.labels[idx[i]];
+  } else {
+    gather_columns(d.act, idx, n, *ab);
+  }
 }
 
 }  // namespace
 
-BcInitOptions read_bc_init_options(ConfigReader& r) {
-  BcInitOptions o;
-  o.steps = static_cast<uint64_t>(r.get_int("bc_init_steps", 0, 0, int64_t{1} << 40));
-  o.lr = static_cast<float>(r.get_double("bc_init_lr", 1e-3, 1e-8, 1.0));
-  o.batch = static_cast<uint32_t>(r.get_int("bc_init_batch", 256, 1, 1 << 24));
+BcInitOptions read_bc_init_options(ConfigReader& r, const BcInitOptions& def, bool likelihood) {
+  BcInitOptions o = def;
+  o.steps = static_cast<uint64_t>(
+      r.get_int("bc_init_steps", static_cast<int64_t>(def.steps), 0, int64_t{1} << 40));
+  o.lr = r.get_double("bc_init_lr", def.lr, 1e-8, 1.0);
+  o.batch = static_cast<uint32_t>(r.get_int("bc_init_batch", def.batch, 1, 1 << 24));
+  if (!likelihood) return o;
+  o.loss = r.get_choice("bc_init_loss", def.loss == BcInitOptions::Loss::kNll ? "nll" : "mse",
+                        {"nll", "mse"}) == "nll"
+               ? BcInitOptions::Loss::kNll
+               : BcInitOptions::Loss::kMse;
+  o.entropy_coef = r.get_double("bc_init_entropy", def.entropy_coef, 0.0, 10.0);
+  o.val_fraction = r.get_double("bc_init_val_fraction", def.val_fraction, 0.0, 0.5);
   return o;
 }
 
@@ -69,22 +96,26 @@ BcInitData bc_init_data(const Transitions& t, const ActionSpace& act_space,
   return d;
 }
 
-double bc_init_loss(const rl::ActorCritic& ac, const BcInitData& d) {
-  const Eigen::Index n = static_cast<Eigen::Index>(d.size());
+double bc_init_loss(const rl::ActorCritic& ac, const BcInitData& d, const BcInitOptions& o) {
+  std::vector<uint32_t> all(d.size());
+  std::iota(all.begin(), all.end(), 0u);
+  return bc_init_loss(ac, d, o, all.data(), all.size());
+}
+
+double bc_init_loss(const rl::ActorCritic& ac, const BcInitData& d, const BcInitOptions& o,
+                    const uint32_t* idx, size_t n) {
   if (n == 0) return NAN;
   // In chunks, so a large demonstration set needs no large activations.
-  const Eigen::Index chunk = 4096;
+  const size_t chunk = 4096;
   double sum = 0;
-  nn::Matrix out, act;
+  nn::Matrix xb, out, act;
   std::vector<int32_t> labels;
-  for (Eigen::Index s = 0; s < n; s += chunk) {
-    const Eigen::Index m = std::min(chunk, n - s);
-    ac.pi().infer_batch(d.obs.middleCols(s, m), out);
-    if (d.discrete)
-      labels.assign(d.labels.begin() + s, d.labels.begin() + s + m);
-    else
-      act = d.act.middleCols(s, m);
-    sum += output_loss(out, act, labels, d.discrete, nullptr) * static_cast<double>(m);
+  for (size_t s = 0; s < n; s += chunk) {
+    const size_t m = std::min(chunk, n - s);
+    gather_batch(d, idx + s, m, &xb, &act, &labels);
+    ac.pi().infer_batch(xb, out);
+    sum += output_loss(ac, o, out, act, labels, d.discrete, nullptr, nullptr) *
+           static_cast<double>(m);
   }
   return sum / static_cast<double>(n);
 }
@@ -95,34 +126,47 @@ BcInitStats bc_init_train(const BcInitOptions& o, const BcInitData& d, uint64_t 
   st.transitions = d.size();
   if (d.size() == 0)
     fail(LFD_E_STATE, "%s: the demonstrations hold no transition to clone", owner);
-  st.loss_before = bc_init_loss(*ac, d);
+  const bool nll = o.loss == BcInitOptions::Loss::kNll && !d.discrete;
+  st.loss_before = bc_init_loss(*ac, d, o);
   nn::Mlp& pi = ac->pi();
-  const nn::Vector start = pi.params();
+  const nn::Vector start = pi.params(), start_log_std = ac->log_std();
   nn::Adam::Options ao;
-  ao.lr = o.lr;
+  ao.lr = static_cast<float>(o.lr);
   nn::Adam adam(pi.num_params(), ao);
+  nn::Adam adam_log_std(static_cast<size_t>(ac->log_std().size()), ao);
   Rng rng(seed ^ kBcInitSalt);
   std::vector<uint32_t> pool(d.size());
   std::iota(pool.begin(), pool.end(), 0u);
+  // The validation split: a random val_fraction of the samples (at least one
+  // when asked for, never all), drawn before the training order.
+  std::vector<uint32_t> val;
+  if (o.val_fraction > 0 && d.size() > 1) {
+    for (size_t i = pool.size() - 1; i > 0; --i) std::swap(pool[i], pool[rng.uniform_int(i + 1)]);
+    const size_t nv = std::min(pool.size() - 1, std::max<size_t>(
+        1, static_cast<size_t>(o.val_fraction * static_cast<double>(pool.size()))));
+    val.assign(pool.end() - static_cast<std::ptrdiff_t>(nv), pool.end());
+    pool.resize(pool.size() - nv);
+  }
   EpochSampler sampler(std::move(pool));
   sampler.shuffle(rng);
+  nn::Vector best = start, best_log_std = start_log_std;
+  double best_val = val.empty() ? NAN : bc_init_loss(*ac, d, o, val.data(), val.size());
+  const auto restore = [&] {
+    pi.params() = start;
+    ac->log_std() = start_log_std;
+  };
   nn::Matrix xb, ab, grad;
+  nn::Vector grad_log_std;
   std::vector<int32_t> labels;
   for (uint64_t step = 0; step < o.steps; ++step) {
     if (sampler.epoch_done()) sampler.shuffle(rng);
     const uint32_t* idx;
     const size_t n = sampler.next(o.batch, &idx);
-    gather_columns(d.obs, idx, n, xb);
-    if (d.discrete) {
-      labels.resize(n);
-      for (size_t i = 0; i < n; ++i) labels[i] = d.labels[idx[i]];
-    } else {
-      gather_columns(d.act, idx, n, ab);
-    }
+    gather_batch(d, idx, n, &xb, &ab, &labels);
     const nn::Matrix& out = pi.forward(xb);
-    const double loss = output_loss(out, ab, labels, d.discrete, &grad);
+    const double loss = output_loss(*ac, o, out, ab, labels, d.discrete, &grad, &grad_log_std);
     if (!std::isfinite(loss)) {
-      pi.params() = start;
+      restore();
       fail(LFD_E_NUMERIC, "%s: behavior-cloning loss became %g at step %llu of 'bc_init_steps'; "
            "try a lower 'bc_init_lr'", owner, loss, static_cast<unsigned long long>(step));
     }
@@ -130,13 +174,28 @@ BcInitStats bc_init_train(const BcInitOptions& o, const BcInitData& d, uint64_t 
     pi.backward(grad);
     try {
       adam.step(pi.params(), pi.grads());
+      if (nll) adam_log_std.step(ac->log_std(), grad_log_std);
     } catch (...) {
-      pi.params() = start;
+      restore();
       throw;
     }
+    // Best-validation selection after every epoch (and at the last step).
+    if (!val.empty() && (sampler.epoch_done() || step + 1 == o.steps)) {
+      const double v = bc_init_loss(*ac, d, o, val.data(), val.size());
+      if (std::isfinite(v) && !(v >= best_val)) {
+        best_val = v;
+        best = pi.params();
+        best_log_std = ac->log_std();
+      }
+    }
+  }
+  if (!val.empty()) {
+    pi.params() = best;
+    ac->log_std() = best_log_std;
+    st.best_val_loss = best_val;
   }
   st.steps = o.steps;
-  st.loss_after = bc_init_loss(*ac, d);
+  st.loss_after = bc_init_loss(*ac, d, o);
   st.done = true;
   return st;
 }

@@ -54,7 +54,7 @@ void Learner::train(uint64_t budget, lfd_progress_fn fn, void* user) {
   double last_loss = NAN, last_val = NAN;
   while (!finished()) {
     const uint64_t spent = steps_done() - start;
-    if (spent >= budget) break;
+    if (spent >= budget && !unpaid_work_pending()) break;
     TrainReport r = iterate(budget - spent, progress);
     last_loss = r.loss;
     last_val = std::isnan(r.validation_loss) ? r.train_return : r.validation_loss;

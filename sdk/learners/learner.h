@@ -49,6 +49,10 @@ class Learner {
   // Default budget of train(0).
   virtual uint64_t default_budget() const = 0;
   virtual bool trained() const = 0;
+  // True when the next iterate() spends no units and finishes work the spent
+  // ones paid for (irpo's boost after its RL phase): train() runs it even
+  // when the budget is used up.
+  virtual bool unpaid_work_pending() const { return false; }
 
   virtual PolicySnapshot export_policy() const = 0;
   // The whole state: the algorithm, the resolved config and what

@@ -5,6 +5,7 @@
 #include "learners/learner_registry.h"
 #include "learners/demodice/demodice.h"
 #include "learners/dwbc/dwbc.h"
+#include "learners/irpo/irpo.h"
 #include "learners/ppo/ppo.h"
 #include "learners/sprinql/sprinql.h"
 #include "learners/trpo/trpo.h"
@@ -21,6 +22,9 @@ const std::vector<LearnerInfo>& learner_registry() {
        [](const Config& c) { return std::unique_ptr<Learner>(new PpoLearner(c)); }},
       {"trpo", "trust region policy optimization (online; natural gradient under a KL bound)",
        [](const Config& c) { return std::unique_ptr<Learner>(new TrpoLearner(c)); }},
+      {"irpo", "IRPO: BC, then PPO with a KL penalty towards it, then demonstrations boosted, "
+               "iterated (online)",
+       [](const Config& c) { return std::unique_ptr<Learner>(new IrpoLearner(c)); }},
       {"vins", "VINS: BC plus value-guided shooting with a negatively sampled value and a model",
        [](const Config& c) { return std::unique_ptr<Learner>(new VinsLearner(c)); }},
       {"vins_rl", "VINS+RL: VINS, then stages of interaction refitting value and model (online)",

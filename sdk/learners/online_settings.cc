@@ -4,7 +4,8 @@
 
 namespace lfd {
 
-OnlineSettings read_online_settings(ConfigReader& r, bool normalize_reward_default) {
+OnlineSettings read_online_settings(ConfigReader& r, bool normalize_reward_default,
+                                    const BcInitOptions* bc_defaults) {
   OnlineSettings s;
   s.num_envs = static_cast<uint32_t>(r.get_int("num_envs", 1, 1, 4096));
   s.num_threads = static_cast<uint32_t>(r.get_int("num_threads", 1, 1, 256));
@@ -26,7 +27,7 @@ OnlineSettings read_online_settings(ConfigReader& r, bool normalize_reward_defau
   s.total_steps = static_cast<uint64_t>(r.get_int("steps", 1000000, 1, int64_t{1} << 50));
   s.seed = static_cast<uint64_t>(r.get_int("seed", 0, 0, INT64_MAX));
   s.curve = read_curve_options(r);
-  s.bc_init = read_bc_init_options(r);
+  s.bc_init = bc_defaults ? read_bc_init_options(r, *bc_defaults, true) : read_bc_init_options(r);
   s.collector.gamma = s.gamma;
   s.collector.seed = s.seed;
   return s;

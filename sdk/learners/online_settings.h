@@ -29,7 +29,10 @@ struct OnlineSettings {
 // (default `normalize_reward_default`), obs_clip, reward_clip, steps, seed,
 // the curve keys and the bc_init keys (docs/learners/ppo.md lists them). Call after the
 // learner's own keys and before r.finish(); then check_online_settings.
-OnlineSettings read_online_settings(ConfigReader& r, bool normalize_reward_default);
+// With bc_defaults (a learner whose BC is its own phase): the bc_init keys
+// with those defaults, and the likelihood ones (read_bc_init_options).
+OnlineSettings read_online_settings(ConfigReader& r, bool normalize_reward_default,
+                                    const BcInitOptions* bc_defaults = nullptr);
 // LFD_E_CONFIG when num_threads > num_envs.
 void check_online_settings(const OnlineSettings& s, const char* owner);
 

@@ -69,17 +69,20 @@ void ActorCritic::sample(const nn::Matrix& x, Rng& rng, nn::Matrix* actions,
     actions->resize(1, out.cols());
     for (Eigen::Index c = 0; c < out.cols(); ++c) (*actions)(0, c) = static_cast<float>(a[c]);
   } else {
-    // The same clamp of log_std as the PPO loss uses (rl/ppo.cc).
-    nn::GaussianSpec gs;
-    gs.act_dim = act_space_.dim;
-    gs.log_std_min = kLogStdMin;
-    gs.log_std_max = kLogStdMax;
     nn::GaussianParams p;
-    nn::gaussian_params(gs, out, &log_std_, &p);
+    nn::gaussian_params(gaussian_spec(), out, &log_std_, &p);
     nn::gaussian_sample(p, false, rng, actions);
     *log_prob = nn::gaussian_log_prob(p, *actions, false);
   }
   this->value(x, value);
+}
+
+nn::GaussianSpec ActorCritic::gaussian_spec() const {
+  nn::GaussianSpec gs;
+  gs.act_dim = act_space_.dim;
+  gs.log_std_min = kLogStdMin;
+  gs.log_std_max = kLogStdMax;
+  return gs;
 }
 
 void ActorCritic::value(const nn::Matrix& x, nn::RowVector* value) const {

@@ -13,6 +13,7 @@
 #include "core/rng.h"
 #include "core/space.h"
 #include "data/policy_snapshot.h"
+#include "nn/gaussian.h"
 #include "nn/mlp.h"
 #include "core/normalizer.h"
 
@@ -49,6 +50,9 @@ class ActorCritic {
   const ActionSpace& act_space() const { return act_space_; }
   // Rows of an action matrix: act_dim (box) or 1 (discrete: the index).
   uint32_t act_rows() const { return act_space_.dim; }
+  // The Gaussian head (box): state-independent log-std clamped to
+  // [kLogStdMin, kLogStdMax], unsquashed; every loss and the sampler use it.
+  nn::GaussianSpec gaussian_spec() const;
 
   nn::Mlp& pi() { return pi_; }
   const nn::Mlp& pi() const { return pi_; }

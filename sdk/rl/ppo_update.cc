@@ -12,14 +12,6 @@ namespace lfd::rl {
 
 namespace {
 
-nn::GaussianSpec gaussian_spec(const ActorCritic& ac) {
-  nn::GaussianSpec gs;
-  gs.act_dim = ac.act_space().dim;
-  gs.log_std_min = ActorCritic::kLogStdMin;
-  gs.log_std_max = ActorCritic::kLogStdMax;
-  return gs;
-}
-
 template <typename Src, typename Dst>
 void gather(const Src& src, const uint32_t* idx, size_t n, Dst* dst) {
   dst->resize(src.rows(), static_cast<Eigen::Index>(n));
@@ -98,20 +90,9 @@ PpoUpdater::PpoUpdater(const PpoOptions& o, size_t num_params) : opt_(o) {
   adam_ = nn::Adam(num_params, ao);
 }
 
-double PpoUpdater::minibatch(ActorCritic& ac, const RolloutBuffer& buf, const uint32_t* idx,
-                             size_t n, const KlPenalty& kl, PpoStats* s, double* approx_kl) {
+double PpoUpdater::policy_terms(ActorCritic& ac, size_t n, const KlPenalty& kl, PpoStats* s,
+                                double* approx_kl) {
   const float inv_n = 1.0f / static_cast<float>(n);
-  gather(buf.obs, idx, n, &x_);
-  gather(buf.act, idx, n, &a_);
-  gather_row(buf.advantage, idx, n, &adv_);
-  gather_row(buf.log_prob, idx, n, &old_lp_);
-  gather_row(buf.value, idx, n, &old_v_);
-  gather_row(buf.ret, idx, n, &ret_);
-  if (opt_.normalize_advantages && n > 1) {
-    const float mean = adv_.mean();
-    const float var = (adv_.array() - mean).square().sum() / static_cast<float>(n - 1);
-    adv_ = ((adv_.array() - mean) / (std::sqrt(var) + 1e-8f)).matrix();
-  }
   const bool use_kl = kl.reference != nullptr && kl.coef > 0.0f;
   if (use_kl) kl.reference->pi().infer_batch(x_, ref_out_);
 
@@ -119,7 +100,7 @@ double PpoUpdater::minibatch(ActorCritic& ac, const RolloutBuffer& buf, const ui
   nn::RowVector logp;
   nn::GaussianParams p;
   std::vector<int32_t> labels;
-  const nn::GaussianSpec gs = gaussian_spec(ac);
+  const nn::GaussianSpec gs = ac.gaussian_spec();
   if (ac.discrete()) {
     labels.resize(n);
     for (size_t j = 0; j < n; ++j) labels[j] = static_cast<int32_t>(a_(0, static_cast<Eigen::Index>(j)));
@@ -197,8 +178,34 @@ double PpoUpdater::minibatch(ActorCritic& ac, const RolloutBuffer& buf, const ui
   }
   ac.pi().zero_grad();
   ac.pi().backward(gout_);
+  return total;
+}
+
+double PpoUpdater::minibatch(ActorCritic& ac, const RolloutBuffer& buf, const uint32_t* idx,
+                             size_t n, const KlPenalty& kl, PpoStats* s, double* approx_kl) {
+  const float inv_n = 1.0f / static_cast<float>(n);
+  gather(buf.obs, idx, n, &x_);
+  gather(buf.act, idx, n, &a_);
+  gather_row(buf.advantage, idx, n, &adv_);
+  gather_row(buf.log_prob, idx, n, &old_lp_);
+  gather_row(buf.value, idx, n, &old_v_);
+  gather_row(buf.ret, idx, n, &ret_);
+  if (opt_.normalize_advantages && n > 1) {
+    const float mean = adv_.mean();
+    const float var = (adv_.array() - mean).square().sum() / static_cast<float>(n - 1);
+    adv_ = ((adv_.array() - mean) / (std::sqrt(var) + 1e-8f)).matrix();
+  }
+  double total = 0;
+  if (opt_.actor_frozen) {
+    ac.pi().zero_grad();
+    log_std_grad_.setZero();
+    *approx_kl = 0;
+  } else {
+    total = policy_terms(ac, n, kl, s, approx_kl);
+  }
 
   // Value loss.
+  const double dn = static_cast<double>(n);
   const nn::Matrix& v = ac.vf().forward(x_);
   gv_.resize(1, static_cast<Eigen::Index>(n));
   double vloss = 0;

@@ -42,6 +42,10 @@ struct PpoOptions {
   bool normalize_advantages = true;
   float lr = 3e-4f;              // Adam; the caller sets the decayed rate per update
   float adam_eps = 1e-5f;
+  // Value warm-up (IRPO, after behavior cloning): the loss is vf_coef L_vf
+  // alone and the policy network and log-std get zero gradients, so with
+  // their fresh Adam moments they stay exactly as they were.
+  bool actor_frozen = false;
 };
 
 struct PpoStats {
@@ -117,6 +121,10 @@ class PpoUpdater {
   // Loss on the columns idx[0..n); gradients into ac and log_std_grad_.
   double minibatch(ActorCritic& ac, const RolloutBuffer& buf, const uint32_t* idx, size_t n,
                    const KlPenalty& kl, PpoStats* s, double* approx_kl);
+  // The clipped surrogate, entropy and KL terms on the gathered minibatch;
+  // gradients into ac.pi() and log_std_grad_. Returns their part of L.
+  double policy_terms(ActorCritic& ac, size_t n, const KlPenalty& kl, PpoStats* s,
+                      double* approx_kl);
 
   PpoOptions opt_;
   nn::Adam adam_;

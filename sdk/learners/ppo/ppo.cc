@@ -17,21 +17,27 @@ const std::vector<std::string> kCurveColumns = {
 
 }  // namespace
 
+rl::PpoOptions read_ppo_options(ConfigReader& r, float* lr, bool* lr_linear) {
+  rl::PpoOptions o;
+  o.epochs = static_cast<uint32_t>(r.get_int("epochs", 10, 1, 10000));
+  o.minibatch = static_cast<uint32_t>(r.get_int("minibatch_size", 64, 1, 1 << 24));
+  *lr = static_cast<float>(r.get_double("lr", 3e-4, 1e-8, 1.0));
+  *lr_linear = r.get_choice("lr_schedule", "linear", {"linear", "constant"}) == "linear";
+  o.clip = static_cast<float>(r.get_double("clip", 0.2, 1e-4, 10.0));
+  o.clip_vf = static_cast<float>(r.get_double("clip_vf", 0.0, 0.0, 1e6));
+  o.vf_coef = static_cast<float>(r.get_double("vf_coef", 0.5, 0.0, 1e3));
+  o.ent_coef = static_cast<float>(r.get_double("ent_coef", 0.0, 0.0, 10.0));
+  o.max_grad_norm = static_cast<float>(r.get_double("max_grad_norm", 0.5, 0.0, 1e6));
+  o.target_kl = static_cast<float>(r.get_double("target_kl", 0.0, 0.0, 10.0));
+  o.normalize_advantages = r.get_bool("normalize_advantages", true);
+  o.lr = *lr;
+  return o;
+}
+
 PpoLearner::PpoLearner(const Config& cfg) : ActorCriticLearner(kOwner) {
   ConfigReader r(cfg, kOwner);
-  ppo_.epochs = static_cast<uint32_t>(r.get_int("epochs", 10, 1, 10000));
-  ppo_.minibatch = static_cast<uint32_t>(r.get_int("minibatch_size", 64, 1, 1 << 24));
-  lr_ = static_cast<float>(r.get_double("lr", 3e-4, 1e-8, 1.0));
-  lr_linear_ = r.get_choice("lr_schedule", "linear", {"linear", "constant"}) == "linear";
-  ppo_.clip = static_cast<float>(r.get_double("clip", 0.2, 1e-4, 10.0));
-  ppo_.clip_vf = static_cast<float>(r.get_double("clip_vf", 0.0, 0.0, 1e6));
-  ppo_.vf_coef = static_cast<float>(r.get_double("vf_coef", 0.5, 0.0, 1e3));
-  ppo_.ent_coef = static_cast<float>(r.get_double("ent_coef", 0.0, 0.0, 10.0));
-  ppo_.max_grad_norm = static_cast<float>(r.get_double("max_grad_norm", 0.5, 0.0, 1e6));
-  ppo_.target_kl = static_cast<float>(r.get_double("target_kl", 0.0, 0.0, 10.0));
-  ppo_.normalize_advantages = r.get_bool("normalize_advantages", true);
+  ppo_ = read_ppo_options(r, &lr_, &lr_linear_);
   read_shared_config(r, /*normalize_reward_default=*/true, 0x5bd1e9955bd1e995ull, kCurveColumns);
-  ppo_.lr = lr_;
 }
 
 void PpoLearner::prepare() {

@@ -22,6 +22,11 @@
 
 namespace lfd {
 
+// The PPO keys (epochs, minibatch_size, lr, lr_schedule, clip, clip_vf,
+// vf_coef, ent_coef, max_grad_norm, target_kl, normalize_advantages), shared
+// by ppo and the learners built on its update (irpo).
+rl::PpoOptions read_ppo_options(ConfigReader& r, float* lr, bool* lr_linear);
+
 class PpoLearner : public ActorCriticLearner {
  public:
   explicit PpoLearner(const Config& cfg);

@@ -234,6 +234,82 @@ TEST(PpoTest, LossGradientMatchesFiniteDifferences) {
   }
 }
 
+// The KL(pi_ref || pi) term alone (IRPO's penalty): the difference of the
+// losses with and without it against finite differences of the same.
+TEST(PpoTest, KlPenaltyGradientAloneMatchesFiniteDifferences) {
+  for (bool discrete : {false, true}) {
+    const ActionSpace as = discrete ? ActionSpace::discrete(3) : ActionSpace::box(2);
+    ActorCritic ac = make_ac(as, 21), ref = make_ac(as, 22);
+    // Away from the near-uniform initial outputs, so the KL is not tiny.
+    Rng shake(20);
+    for (ActorCritic* x : {&ac, &ref}) {
+      nn::Vector p;
+      x->get_params(&p);
+      for (Eigen::Index i = 0; i < p.size(); ++i) p[i] += static_cast<float>(0.5 * shake.normal());
+      x->set_params(p);
+    }
+    RolloutBuffer buf = make_buffer(ac, 32, [](float) { return 0.0f; }, 0.0f);
+    PpoUpdater upd(PpoOptions(), ac.num_params());
+    std::vector<uint32_t> idx(32);
+    for (uint32_t j = 0; j < 32; ++j) idx[j] = j;
+    const KlPenalty on{&ref, 1.3f}, off{nullptr, 0.0f};
+    auto kl_part = [&](nn::Vector* g) {
+      nn::Vector g_on, g_off;
+      PpoStats st;
+      const double l_on = upd.loss(ac, buf, idx.data(), idx.size(), on, g ? &g_on : nullptr, &st);
+      const double l_off = upd.loss(ac, buf, idx.data(), idx.size(), off, g ? &g_off : nullptr,
+                                    nullptr);
+      if (g) *g = g_on - g_off;
+      EXPECT_NEAR(l_on - l_off, 1.3 * st.kl_ref, 1e-5);
+      return l_on - l_off;
+    };
+    nn::Vector p0, g;
+    ac.get_params(&p0);
+    EXPECT_GT(kl_part(&g), 1e-3) << discrete;
+    Rng r(23);
+    nn::Vector d(p0.size());
+    for (Eigen::Index i = 0; i < d.size(); ++i) d[i] = static_cast<float>(r.normal());
+    const float h = 1e-3f;
+    ac.set_params(p0 + h * d);
+    const double lp = kl_part(nullptr);
+    ac.set_params(p0 - h * d);
+    const double lm = kl_part(nullptr);
+    const double fd = (lp - lm) / (2.0 * h), an = static_cast<double>(g.dot(d));
+    EXPECT_NEAR(fd, an, 1e-2 * std::fabs(an) + 1e-3) << (discrete ? "categorical" : "gaussian");
+  }
+}
+
+// IRPO's value warm-up: the actor (network and log-std) stays bit for bit
+// as it was, the value network learns the returns.
+TEST(PpoTest, FrozenActorUpdatesOnlyTheCritic) {
+  ActorCritic ac = make_ac(ActionSpace::box(1), 31);
+  RolloutBuffer buf = make_buffer(ac, 128, [](float a) { return a; }, 2.0f);
+  PpoOptions o;
+  o.actor_frozen = true;
+  o.epochs = 4;
+  o.minibatch = 32;
+  PpoUpdater upd(o, ac.num_params());
+  const nn::Vector pi0 = ac.pi().params(), ls0 = ac.log_std();
+  const nn::Vector vf0 = ac.vf().params();
+  nn::RowVector v0, v1;
+  ac.value(buf.obs, &v0);
+  Rng rng(5);
+  for (int i = 0; i < 5; ++i) {
+    const PpoStats s = upd.update(ac, buf, 1e-2f, rng);
+    EXPECT_EQ(s.policy_loss, 0.0);
+  }
+  EXPECT_EQ(ac.pi().params(), pi0);
+  EXPECT_EQ(ac.log_std(), ls0);
+  EXPECT_NE(ac.vf().params(), vf0);
+  ac.value(buf.obs, &v1);
+  EXPECT_LT((v1.array() - 2.0f).abs().mean(), 0.5f * (v0.array() - 2.0f).abs().mean());
+  // The same updater unfrozen moves the actor.
+  o.actor_frozen = false;
+  PpoUpdater live(o, ac.num_params());
+  live.update(ac, buf, 1e-2f, rng);
+  EXPECT_NE(ac.pi().params(), pi0);
+}
+
 TEST(PpoTest, RejectsBadOptionsAndEmptyBuffers) {
   PpoOptions o;
   o.epochs = 0;
