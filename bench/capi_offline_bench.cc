@@ -7,7 +7,8 @@
 // learning curve, when its config has `curve_file`) and the final policy is
 // evaluated on `--episodes` episodes from reset seed `--eval-seed`. Prints one
 // JSON line: the run's identity, its wall time (this process only), the
-// evaluation and the policy's `level_weights` metadata when it has one.
+// evaluation and the policy's `level_weights` and `irpo_iterations` metadata
+// when it has them. Online learners (irpo) run the same way, in env steps.
 //
 //   capi_offline_bench --algo NAME --demos FILE [--env SPEC] [--episodes N]
 //       [--eval-seed N] [--label TEXT] [--checkpoint PATH]
@@ -40,6 +41,10 @@ bool exists(const std::string& p) {
 std::string json_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
+    if (c == '\n') {
+      o += "\\n";
+      continue;
+    }
     if (c == '"' || c == '\\') o += '\\';
     o += c;
   }
@@ -120,18 +125,23 @@ int bench_main(int argc, char** argv) {
   lfd_policy* policy = nullptr;
   check(lfd_learner_export_policy(learner, &policy), "export");
   if (!out.empty()) check(lfd_policy_save(policy, out.c_str()), "save policy");
-  std::string weights;
-  {
-    char buf[1024];
+  // Metadata the tables use, when the policy has it: SPRINQL's level
+  // weights, IRPO's iteration table.
+  const auto metadata = [&](const char* key) {
+    std::string v(1 << 16, '\0');
     size_t n = 0;
-    if (lfd_policy_get_metadata(policy, "level_weights", buf, sizeof buf, &n) == LFD_OK)
-      weights.assign(buf, n);
-  }
+    if (lfd_policy_get_metadata(policy, key, &v[0], v.size(), &n) != LFD_OK) return std::string();
+    v.resize(std::min(n, v.size()));
+    return v;
+  };
+  const std::string weights = metadata("level_weights"), iterations = metadata("irpo_iterations");
   std::printf("{\"algo\": \"%s\", \"label\": \"%s\", \"demos\": \"%s\", \"steps\": %llu, "
               "\"wall_s\": %.2f, \"resumed\": %s",
               algo.c_str(), json_escape(label).c_str(), json_escape(demos).c_str(),
               static_cast<unsigned long long>(rep.steps), wall, resumed ? "true" : "false");
   if (!weights.empty()) std::printf(", \"level_weights\": \"%s\"", weights.c_str());
+  if (!iterations.empty())
+    std::printf(", \"irpo_iterations\": \"%s\"", json_escape(iterations).c_str());
   if (env && episodes > 0) {
     lfd_eval_result ev = LFD_EVAL_RESULT_INIT;
     check(lfd_evaluate(policy, env, episodes, eval_seed, &ev), "evaluate");
