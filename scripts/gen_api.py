@@ -260,7 +260,8 @@ STRUCTS = {"struct lfd_dataset_info": "DatasetInfoStruct", "lfd_level_info": "Le
            "lfd_env_callbacks": "EnvCallbacksStruct", "lfd_record_options": "RecordOptionsStruct",
            "lfd_train_report": "TrainReportStruct", "struct lfd_policy_info": "PolicyInfoStruct",
            "lfd_eval_result": "EvalResultStruct", "lfd_progress": "ProgressStruct",
-           "lfd_eval_options": "EvalOptionsStruct"}
+           "lfd_eval_options": "EvalOptionsStruct", "lfd_boost_options": "BoostOptionsStruct",
+           "lfd_boost_result": "BoostResultStruct"}
 SCALARS = {"lfd_status": "_S", "int32_t": "i32", "uint32_t": "u32", "uint64_t": "u64",
            "size_t": "_sz", "float": "ctypes.c_float", "double": "ctypes.c_double",
            "const char*": "_cp", "char*": "ctypes.c_char_p", "float*": "c_float_p",

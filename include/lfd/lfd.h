@@ -1204,6 +1204,51 @@ LFD_API lfd_status lfd_dataset_set_env_spec(lfd_dataset* ds, const char* spec);
 LFD_API lfd_status lfd_dataset_env_spec(const lfd_dataset* ds, char* buf, size_t capacity,
                                         size_t* length_out);
 
+/* Boosting indicators and scopes (lfd_boost_options). */
+#define LFD_BOOST_BY_LENGTH 0     /* success first, then shorter, then higher return */
+#define LFD_BOOST_BY_RETURN 1     /* higher return */
+#define LFD_BOOST_BY_SMOOTHNESS 2 /* success first, then smaller action changes, then return */
+#define LFD_BOOST_BY_NONE 3       /* every rollout replaces */
+#define LFD_BOOST_SCOPE_KEY 0     /* compete within the same goal / start (key) */
+#define LFD_BOOST_SCOPE_GLOBAL 1  /* compete with the worst of the dataset */
+
+/** Options of lfd_dataset_boost. */
+typedef struct lfd_boost_options {
+  uint32_t struct_size; /* sizeof(lfd_boost_options) */
+  uint32_t by;          /* LFD_BOOST_BY_* */
+  uint32_t scope;       /* LFD_BOOST_SCOPE_* */
+  uint32_t episodes;    /* rollouts of the policy; 0 = as many as the dataset holds */
+  uint64_t seed;        /* rollout i is reset with seed + i */
+  double cell;          /* key grid in observation units (> 0) */
+} lfd_boost_options;
+#define LFD_BOOST_OPTIONS_INIT \
+  {sizeof(lfd_boost_options), LFD_BOOST_BY_LENGTH, LFD_BOOST_SCOPE_KEY, 0, 0, 0.05}
+
+/** What lfd_dataset_boost did. */
+typedef struct lfd_boost_result {
+  uint32_t struct_size; /* sizeof(lfd_boost_result) */
+  uint32_t reserved;
+  uint64_t candidates;  /* rollouts recorded */
+  uint64_t replaced;    /* demonstrations replaced by a better rollout */
+  uint64_t added;       /* rollouts of a key no demonstration had */
+  uint64_t rejected;    /* rollouts not better than what they competed with */
+} lfd_boost_result;
+
+/** IRPO's boosting operator (docs/learners/irpo.md "Boosting"): rolls
+ *  `policy` (NULL: the env's scripted expert) out deterministically for
+ *  options->episodes episodes and lets each rollout replace the worst
+ *  demonstration it competes with when it is better by options->by (or
+ *  join the dataset when its key has none). The dataset is changed only
+ *  when everything succeeded. Experimental until the ABI version that also
+ *  brings the bulk dataset calls. Errors: LFD_E_INVALID_HANDLE,
+ *  LFD_E_INVALID_ARGUMENT (NULL options, an unknown by or scope, cell <= 0),
+ *  LFD_E_DIMENSION (the dataset does not fit the env), LFD_E_STATE (an open
+ *  episode), LFD_E_UNSUPPORTED (no policy and no expert), LFD_E_CALLBACK,
+ *  LFD_E_CANCELLED. */
+LFD_API lfd_status lfd_dataset_boost(lfd_dataset* ds, const lfd_policy* policy, lfd_env* env,
+                                     const lfd_boost_options* options, lfd_boost_result* out,
+                                     lfd_progress_fn cb, void* user);
+
 #endif /* LFD_EXPERIMENTAL_API */
 
 #ifdef __cplusplus

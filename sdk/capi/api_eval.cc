@@ -1,7 +1,10 @@
-// lfd_evaluate and lfd_record.
+// lfd_evaluate, lfd_record and lfd_dataset_boost (experimental).
+#define LFD_EXPERIMENTAL_API
+#include <algorithm>
 #include <cstddef>
 
 #include "capi/objects.h"
+#include "data/boost.h"
 #include "eval/evaluate.h"
 
 using namespace lfd;
@@ -97,6 +100,57 @@ LFD_API lfd_status lfd_record(lfd_env* env, const lfd_policy* policy,
     o.max_steps = in.max_steps;
     ProgressReporter progress(cb, user, "record", o.episodes);
     record(*e->env, policy ? p->policy.get() : nullptr, o, *d, &progress);
+  });
+}
+
+namespace {
+constexpr lfd_boost_options kBoostDefaults = LFD_BOOST_OPTIONS_INIT;
+}  // namespace
+
+LFD_API lfd_status lfd_dataset_boost(lfd_dataset* ds, const lfd_policy* policy, lfd_env* env,
+                                     const lfd_boost_options* options, lfd_boost_result* out,
+                                     lfd_progress_fn cb, void* user) {
+  return guard("lfd_dataset_boost", [&] {
+    auto e = lookup<EnvObject>(env, Kind::kEnv, Access::kExclusive, "env");
+    Handle<PolicyObject> p;
+    if (policy) p = lookup<PolicyObject>(policy, Kind::kPolicy, Access::kShared, "policy");
+    require_arg(options, "options");
+    if (out) require_out(out, "out");
+    const lfd_boost_options in =
+        read_versioned(*options, sizeof(lfd_boost_options), kBoostDefaults, "options");
+    auto d = lookup<Dataset>(ds, Kind::kDataset, Access::kExclusive, "ds");
+    BoostOptions bo;
+    static const BoostBy kBy[] = {BoostBy::kLength, BoostBy::kReturn, BoostBy::kSmoothness,
+                                  BoostBy::kNone};
+    if (in.by > LFD_BOOST_BY_NONE)
+      fail(LFD_E_INVALID_ARGUMENT, "options->by is %u; expected LFD_BOOST_BY_LENGTH, _RETURN, "
+           "_SMOOTHNESS or _NONE (0..3)", in.by);
+    if (in.scope > LFD_BOOST_SCOPE_GLOBAL)
+      fail(LFD_E_INVALID_ARGUMENT, "options->scope is %u; expected LFD_BOOST_SCOPE_KEY or "
+           "LFD_BOOST_SCOPE_GLOBAL (0..1)", in.scope);
+    bo.by = kBy[in.by];
+    bo.scope = in.scope == LFD_BOOST_SCOPE_KEY ? BoostScope::kKey : BoostScope::kGlobal;
+    bo.cell = in.cell;
+    if (!(bo.cell > 0))
+      fail(LFD_E_INVALID_ARGUMENT, "options->cell is %g; expected a value > 0", bo.cell);
+    if (d->has_open_episode())
+      fail(LFD_E_STATE, "cannot boost a dataset with an open episode; end or discard it first");
+    Dataset cand(d->obs_dim(), d->action_space());
+    cand.fields() = d->fields();
+    RecordOptions ro;
+    ro.episodes = in.episodes > 0 ? in.episodes
+                                  : static_cast<uint32_t>(std::max<size_t>(1, d->episodes().size()));
+    ro.seed = in.seed;
+    ro.quality_level = 0;
+    ProgressReporter progress(cb, user, "boost", ro.episodes);
+    record(*e->env, policy ? p->policy.get() : nullptr, ro, cand, &progress);
+    const BoostStats st = boost_dataset(*d, cand, bo);
+    lfd_boost_result o{};
+    o.candidates = st.candidates;
+    o.replaced = st.replaced;
+    o.added = st.added;
+    o.rejected = st.rejected;
+    if (out) write_out(out, o);
   });
 }
 

@@ -89,6 +89,9 @@ LFD_OUT_STRUCT_V1(struct lfd_env_info, name);
 LFD_OUT_STRUCT_V1(lfd_train_report, elapsed_seconds);
 LFD_OUT_STRUCT_V1(struct lfd_policy_info, algorithm);
 LFD_OUT_STRUCT_V1(lfd_eval_result, mean_length);
+#ifdef LFD_EXPERIMENTAL_API
+LFD_OUT_STRUCT_V1(lfd_boost_result, rejected);
+#endif
 #undef LFD_OUT_STRUCT_V1
 
 // Checks an output struct before the work: not NULL, and struct_size at

@@ -92,6 +92,17 @@ struct StatsOptions {
 };
 int run_stats(const StatsOptions& options);
 
+// `lfd demos boost D --policy P --env E --by length -o D2`: IRPO's boosting
+// operator on its own (lfd_dataset_boost; docs/learners/irpo.md).
+struct BoostCliOptions {
+  std::string file, policy, env, by = "length", scope = "key", out;
+  uint32_t episodes = 0;
+  uint64_t seed = 0;
+  double cell = 0.05;
+  bool force = false;
+};
+int run_boost(const BoostCliOptions& options);
+
 // `lfd expert train --env E`: PPO on the dense reward with the task's preset
 // (docs/experts.md), evaluated and saved as the task's expert snapshot.
 struct ExpertTrainOptions {

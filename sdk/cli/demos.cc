@@ -1,6 +1,8 @@
 // `lfd demos generate`: one dataset of graded quality, level i recorded from
 // the i-th level spec (docs/demos.md has the grammar), and `lfd demos stats`:
-// return and success per level, with how each level was made.
+// return and success per level, with how each level was made; `lfd demos
+// boost`: IRPO's boosting operator (lfd_dataset_boost, experimental).
+#define LFD_EXPERIMENTAL_API
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -360,6 +362,44 @@ int run_stats(const StatsOptions& o) {
               static_cast<unsigned long long>(info.episodes),
               static_cast<unsigned long long>(info.steps));
   print_levels(levels);
+  return 0;
+}
+
+int run_boost(const BoostCliOptions& o) {
+  check_can_write(o.out, o.force);
+  Dataset ds = load_dataset(o.file);
+  Policy policy = load_policy(o.policy);
+  Env env = make_env(o.env);
+  const struct lfd_dataset_info before = dataset_info(ds.get());
+  lfd_boost_options options = LFD_BOOST_OPTIONS_INIT;
+  const std::vector<std::string> bys = {"length", "return", "smoothness", "none"};
+  options.by = static_cast<uint32_t>(std::find(bys.begin(), bys.end(), o.by) - bys.begin());
+  options.scope = o.scope == "global" ? LFD_BOOST_SCOPE_GLOBAL : LFD_BOOST_SCOPE_KEY;
+  options.episodes = o.episodes;
+  options.seed = o.seed;
+  options.cell = o.cell;
+  lfd_boost_result r{};
+  r.struct_size = sizeof r;
+  ProgressPrinter progress("boost", "episodes");
+  const lfd_status s = lfd_dataset_boost(ds.get(), policy.get(), env.get(), &options, &r,
+                                         &ProgressPrinter::callback, &progress);
+  if (s == LFD_OK) progress.complete();
+  progress.finish();
+  check(s);
+  check(lfd_dataset_save(ds.get(), o.out.c_str()));
+  const struct lfd_dataset_info after = dataset_info(ds.get());
+  std::printf("boosted by %s (%s): %llu rollouts, %llu replaced, %llu added, %llu rejected\n",
+              o.by.c_str(), o.scope.c_str(), static_cast<unsigned long long>(r.candidates),
+              static_cast<unsigned long long>(r.replaced),
+              static_cast<unsigned long long>(r.added),
+              static_cast<unsigned long long>(r.rejected));
+  std::printf("before: %llu episodes, return %.2f, success %.1f%%\n",
+              static_cast<unsigned long long>(before.episodes), before.mean_return,
+              100.0 * before.success_rate);
+  std::printf("after:  %llu episodes, return %.2f, success %.1f%%\n",
+              static_cast<unsigned long long>(after.episodes), after.mean_return,
+              100.0 * after.success_rate);
+  std::printf("saved %s\n", o.out.c_str());
   return 0;
 }
 

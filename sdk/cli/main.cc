@@ -173,6 +173,31 @@ int run(int argc, char** argv) {
   stats->add_option("file", st.file, "dataset (.lfdd)")->required()->check(CLI::ExistingFile);
   stats->add_flag("--json", st.json, "print the statistics as JSON");
 
+  BoostCliOptions bo;
+  CLI::App* boost = demos->add_subcommand(
+      "boost", "Let a policy's rollouts replace worse demonstrations (IRPO's boosting)");
+  boost->add_option("file", bo.file, "dataset (.lfdd)")->required()->check(CLI::ExistingFile);
+  boost->add_option("--policy", bo.policy, "policy whose rollouts compete (.lfdp)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  boost->add_option("--env", bo.env, kSpecHelp)->required();
+  boost->add_option("--by", bo.by, "indicator f: length (success, then shorter), return, "
+                    "smoothness or none (every rollout replaces)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"length", "return", "smoothness", "none"}));
+  boost->add_option("--scope", bo.scope, "key: compete with the demonstrations of the same "
+                    "goal or start; global: with the worst of all")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"key", "global"}));
+  boost->add_option("--episodes", bo.episodes, "rollouts (0 = as many as the dataset holds)")
+      ->capture_default_str();
+  boost->add_option("--seed", bo.seed, "reset seed of the first rollout")->capture_default_str();
+  boost->add_option("--cell", bo.cell, "key grid in observation units")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  boost->add_option("-o,--out", bo.out, "output dataset (.lfdd)")->required();
+  boost->add_flag("--force", bo.force, "overwrite the output if it exists");
+
   CLI::App* expert = app.add_subcommand("expert", "Expert demonstrators (PPO snapshots)");
   expert->require_subcommand(1);
   ExpertTrainOptions et;
@@ -280,6 +305,7 @@ int run(int argc, char** argv) {
   if (*record) return run_record(rec);
   if (*generate) return run_generate(gen);
   if (*stats) return run_stats(st);
+  if (*boost) return run_boost(bo);
   if (*expert_train) return run_expert_train(et);
   if (*expert_list) return run_expert_list(expert_list_dir);
   if (*plot) return run_plot(pl);

@@ -122,6 +122,22 @@ class CliTest(CliTestCase):
         self.assertGreaterEqual(result["success_rate"], 0.0)
         self.assertLessEqual(result["success_rate"], 1.0)
 
+    def test_demos_boost_with_a_trained_policy(self):
+        demos, policy, out = self.path("noisy.lfdd"), self.path("bc.lfdp"), self.path("b.lfdd")
+        self.assertOk(run("demos", "record", "--env", ENV, "--episodes", "10", "--noise", "1.0",
+                          "-o", demos))
+        self.assertOk(run("train", "--algo", "bc", "--demos", demos, "--steps", "500",
+                          "--eval-episodes", "0", "-o", policy))
+        boosted = run("demos", "boost", demos, "--policy", policy, "--env", ENV, "--by",
+                      "return", "--scope", "global", "--episodes", "5", "-o", out)
+        self.assertOk(boosted)
+        self.assertIn("5 rollouts", boosted.stdout)
+        self.assertEqual(json.loads(run("info", "--json", out).stdout)["episodes"], 10)
+        bad = run("demos", "boost", demos, "--policy", policy, "--env", ENV, "--by", "shortest",
+                  "-o", out, "--force")
+        self.assertEqual(bad.returncode, 2)
+        self.assertIn("--by", bad.stderr)
+
     def test_corrupt_file_is_format_error(self):
         junk = self.path("junk.lfdd")
         with open(junk, "wb") as f:

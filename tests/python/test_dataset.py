@@ -17,6 +17,30 @@ def fill(ds, episodes=3, steps=4, level=0, success=True):
                        else lfd.END_TRUNCATED)
 
 
+class BoostTest(unittest.TestCase):
+    def test_expert_rollouts_replace_worse_demonstrations(self):
+        with lfd.Env("builtin:point_reach") as env:
+            noisy = lfd.record(env, episodes=10, seed=0, noise=1.0)
+            before = noisy.info()
+            out = lfd.boost(noisy, None, env, by="length", seed=0)  # the same starts
+            self.assertEqual(out["candidates"], 10)
+            self.assertEqual(out["replaced"] + out["added"] + out["rejected"], 10)
+            self.assertGreater(out["replaced"], 0)
+            after = noisy.info()
+            self.assertEqual(after.episodes, 10)
+            self.assertGreater(after.mean_return, before.mean_return)
+            self.assertGreaterEqual(after.success_rate, before.success_rate)
+            # Boosting again with the same rollouts changes nothing.
+            again = lfd.boost(noisy, None, env, by="length", seed=0)
+            self.assertEqual(again["replaced"] + again["added"], 0)
+            with self.assertRaises(ValueError):
+                lfd.boost(noisy, None, env, by="shortest")
+            with lfd.Env("builtin:pendulum") as other, self.assertRaises(lfd.LFDError) as ctx:
+                lfd.boost(noisy, None, other)
+            self.assertEqual(ctx.exception.status_name, "LFD_E_DIMENSION")
+            self.assertEqual(noisy.info().episodes, 10)
+
+
 class DatasetTest(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()

@@ -18,7 +18,7 @@ from ._arrays import HAVE_NUMPY
 from .config import Config
 from .dataset import Dataset
 from .env import Env, VecEnv, describe, envs
-from .evaluation import evaluate, record
+from .evaluation import boost, evaluate, record
 from .info import (DatasetInfo, EnvInfo, EpisodeInfo, EvalResult, LevelInfo, PolicyInfo,
                    Progress, TrainReport)
 from .learner import Learner, learners
@@ -49,7 +49,7 @@ def library_path():
 
 
 __all__ = [
-    "LFDError", "Config", "Dataset", "Env", "Learner", "Policy", "evaluate", "record",
+    "LFDError", "Config", "Dataset", "Env", "Learner", "Policy", "boost", "evaluate", "record",
     "learners", "envs", "version", "version_string", "abi_version", "library_path", "status_name",
     "DatasetInfo", "EnvInfo", "EpisodeInfo", "EvalResult", "LevelInfo", "PolicyInfo",
     "Progress", "TrainReport", "HAVE_NUMPY", "set_log_callback",

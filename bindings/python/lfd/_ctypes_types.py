@@ -89,6 +89,16 @@ class RecordOptionsStruct(_Sized):
                 ("max_attempts", u32), ("random_prob", ctypes.c_float), ("max_steps", u64)]
 
 
+class BoostOptionsStruct(_Sized):
+    _fields_ = [("struct_size", u32), ("by", u32), ("scope", u32), ("episodes", u32),
+                ("seed", u64), ("cell", ctypes.c_double)]
+
+
+class BoostResultStruct(_Sized):
+    _fields_ = [("struct_size", u32), ("reserved", u32), ("candidates", u64),
+                ("replaced", u64), ("added", u64), ("rejected", u64)]
+
+
 class TrainReportStruct(_Sized):
     _fields_ = [("struct_size", u32), ("finished", u32), ("iteration", u64), ("steps", u64),
                 ("loss", ctypes.c_double), ("validation_loss", ctypes.c_double),

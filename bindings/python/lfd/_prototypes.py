@@ -106,7 +106,8 @@ PROTOTYPES = {
     "lfd_eval": (_S, [c_handle, c_handle, ctypes.POINTER(EvalOptionsStruct), ctypes.POINTER(EvalResultStruct)]),
     "lfd_dataset_set_env_spec": (_S, [c_handle, _cp]),
     "lfd_dataset_env_spec": (_S, [c_handle, ctypes.c_char_p, _sz, c_size_t_p]),
+    "lfd_dataset_boost": (_S, [c_handle, c_handle, c_handle, ctypes.POINTER(BoostOptionsStruct), ctypes.POINTER(BoostResultStruct), PROGRESS_FN, _vp]),
 }
 
 # Calls of the header's experimental section (not frozen; see lfd.h).
-EXPERIMENTAL = {"lfd_dataset_set_env_spec", "lfd_dataset_env_spec"}
+EXPERIMENTAL = {"lfd_dataset_set_env_spec", "lfd_dataset_env_spec", "lfd_dataset_boost"}

@@ -1,4 +1,4 @@
-"""lfd.evaluate and lfd.record: the two rollout loops of the library."""
+"""lfd.evaluate, lfd.record and lfd.boost: the rollout loops of the library."""
 
 import ctypes
 
@@ -53,3 +53,39 @@ def record(env, dataset=None, *, episodes=10, seed=0, quality_level=0, noise=0.0
     adapter.reraise()
     check_with_callbacks(status, env)
     return dataset
+
+
+_BOOST_BY = {"length": 0, "return": 1, "smoothness": 2, "none": 3}
+_BOOST_SCOPE = {"key": 0, "global": 1}
+
+
+def boost(dataset, policy, env, *, by="length", scope="key", episodes=0, seed=0, cell=0.05,
+          progress=None):
+    """IRPO's boosting operator (docs/learners/irpo.md): rolls `policy` (None:
+    the env's scripted expert) out for `episodes` episodes (0 = as many as
+    the dataset holds; episode i reset with seed+i) and lets each rollout
+    replace the worst demonstration it competes with when it is better by
+    `by` ("length": success, then shorter, then return; "return";
+    "smoothness"; "none": always), within its goal or start (scope "key",
+    cells of `cell`) or the whole dataset ("global"). Changes `dataset` in
+    place (only when everything succeeded) and returns a dict with
+    candidates, replaced, added and rejected. Experimental in the C API."""
+    if by not in _BOOST_BY:
+        raise ValueError("by must be one of %s, not %r" % (", ".join(_BOOST_BY), by))
+    if scope not in _BOOST_SCOPE:
+        raise ValueError("scope must be key or global, not %r" % (scope,))
+    options = N.BoostOptionsStruct()
+    options.by = _BOOST_BY[by]
+    options.scope = _BOOST_SCOPE[scope]
+    options.episodes = episodes
+    options.seed = seed
+    options.cell = cell
+    out = N.BoostResultStruct()
+    adapter = ProgressAdapter(progress)
+    status = N.lib.lfd_dataset_boost(dataset._h, policy._h if policy is not None else None,
+                                     env._h, ctypes.byref(options), ctypes.byref(out),
+                                     adapter.c_fn, None)
+    adapter.reraise()
+    check_with_callbacks(status, env)
+    return {"candidates": out.candidates, "replaced": out.replaced, "added": out.added,
+            "rejected": out.rejected}
