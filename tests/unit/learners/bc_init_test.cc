@@ -134,6 +134,60 @@ TEST(BcInitTest, PpoClonesTheExpertOnPointReach) {
   EXPECT_EQ(plain.export_policy().metadata.count("bc_init_loss"), 0u);
 }
 
+// The likelihood form (irpo's cloning): the Gaussian NLL trains the log-std
+// towards the demonstrations' spread, the held-out split keeps the best
+// parameters, and the MSE form leaves the log-std alone.
+TEST(BcInitTest, LikelihoodTrainsTheLogStdAndKeepsTheBestValidationParameters) {
+  auto env = make_env("builtin:point_reach", Config());
+  Dataset demos(env->spec().obs_dim, env->spec().act_space);
+  demos.fields() = env->spec().fields;
+  RecordOptions ro;
+  ro.episodes = 20;
+  ro.noise = 0.3f;
+  record(*env, nullptr, ro, demos);
+  const Transitions t = Transitions::from({demos});
+  const BcInitData d = bc_init_data(t, env->spec().act_space, nullptr);
+  rl::ActorCriticSpec spec;
+  spec.obs_dim = env->spec().obs_dim;
+  spec.act_space = env->spec().act_space;
+  spec.hidden = {32};
+  Rng init(4);
+  const rl::ActorCritic start(spec, init);
+
+  BcInitOptions nll;
+  nll.steps = 600;
+  nll.batch = 64;
+  nll.loss = BcInitOptions::Loss::kNll;
+  nll.entropy_coef = 1e-3;
+  nll.val_fraction = 0.1;
+  rl::ActorCritic a = start;
+  const BcInitStats sa = bc_init_train(nll, d, 9, &a, "test");
+  EXPECT_LT(sa.loss_after, sa.loss_before - 0.5) << sa.loss_before << " -> " << sa.loss_after;
+  ASSERT_TRUE(std::isfinite(sa.best_val_loss));
+  EXPECT_LT(sa.best_val_loss, sa.loss_before);
+  // The noise is 0.3 of half the range (1): the log-std moved from 0 towards log 0.3.
+  EXPECT_LT(a.log_std().maxCoeff(), -0.3f) << a.log_std().transpose();
+  // Deterministic.
+  rl::ActorCritic a2 = start;
+  bc_init_train(nll, d, 9, &a2, "test");
+  EXPECT_EQ(a2.pi().params(), a.pi().params());
+
+  // Without a split there is no held-out loss.
+  BcInitOptions last = nll;
+  last.val_fraction = 0;
+  rl::ActorCritic b = start;
+  const BcInitStats sb = bc_init_train(last, d, 9, &b, "test");
+  EXPECT_TRUE(std::isnan(sb.best_val_loss));
+
+  BcInitOptions mse;
+  mse.steps = 200;
+  mse.batch = 64;
+  rl::ActorCritic c = start;
+  bc_init_train(mse, d, 9, &c, "test");
+  EXPECT_EQ(c.log_std(), start.log_std());
+  EXPECT_NE(c.pi().params(), start.pi().params());
+}
+
 TEST(BcInitTest, NormalizerStartsFromTheDemonstrations) {
   auto env = make_env("builtin:point_reach", Config());
   const Dataset demos = expert_demos(*env, 5, 2);
