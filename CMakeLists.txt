@@ -109,7 +109,7 @@ lfd_area(lfd_env DIRS sdk/env DEPS lfd_core ${CMAKE_DL_LIBS})
 lfd_area(lfd_policy DIRS sdk/policy DEPS lfd_data)
 lfd_area(lfd_rl DIRS sdk/rl DEPS lfd_policy lfd_env)
 lfd_area(lfd_eval DIRS sdk/eval DEPS lfd_policy lfd_env)
-lfd_area(lfd_learners DIRS sdk/learners sdk/learners/bc sdk/learners/ppo sdk/learners/trpo sdk/learners/vins sdk/learners/vins_rl sdk/learners/sprinql sdk/learners/dwbc sdk/learners/demodice sdk/learners/irpo DEPS lfd_rl lfd_eval)
+lfd_area(lfd_learners DIRS sdk/learners sdk/learners/bc sdk/learners/ppo sdk/learners/trpo sdk/learners/vins sdk/learners/vins_rl sdk/learners/sprinql sdk/learners/dwbc sdk/learners/demodice sdk/learners/irpo sdk/learners/softguide DEPS lfd_rl lfd_eval)
 
 # ---- liblfd.so: the C ABI.
 file(GLOB LFD_CAPI_SOURCES CONFIGURE_DEPENDS sdk/capi/*.cc)

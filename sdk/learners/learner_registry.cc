@@ -7,6 +7,7 @@
 #include "learners/dwbc/dwbc.h"
 #include "learners/irpo/irpo.h"
 #include "learners/ppo/ppo.h"
+#include "learners/softguide/softguide.h"
 #include "learners/sprinql/sprinql.h"
 #include "learners/trpo/trpo.h"
 #include "learners/vins/vins.h"
@@ -25,6 +26,9 @@ const std::vector<LearnerInfo>& learner_registry() {
       {"irpo", "IRPO: BC, then PPO with a KL penalty towards it, then demonstrations boosted, "
                "iterated (online)",
        [](const Config& c) { return std::unique_ptr<Learner>(new IrpoLearner(c)); }},
+      {"softguide", "soft expert guidance: TRPO under a demonstration-discrepancy constraint "
+                    "opened over training (online)",
+       [](const Config& c) { return std::unique_ptr<Learner>(new SoftguideLearner(c)); }},
       {"vins", "VINS: BC plus value-guided shooting with a negatively sampled value and a model",
        [](const Config& c) { return std::unique_ptr<Learner>(new VinsLearner(c)); }},
       {"vins_rl", "VINS+RL: VINS, then stages of interaction refitting value and model (online)",

@@ -95,12 +95,21 @@ TrpoStepStats trpo_step(const PolicyRef& policy, const SurrogateBatch& batch,
   TrustRegionProblem p;
   p.theta0 = policy_get_params(policy);
   p.surrogate0 = policy_surrogate(policy, batch, &p.g);
+  if (hooks.objective_term) {
+    nn::Vector gt;
+    p.surrogate0 += hooks.objective_term(&gt);
+    if (gt.size() != p.g.size())
+      fail(LFD_E_DIMENSION, "trpo step: the objective term's gradient has %lld values, the "
+           "policy %lld", static_cast<long long>(gt.size()), static_cast<long long>(p.g.size()));
+    p.g += gt;
+  }
   FisherVectorProduct fvp(policy, batch.obs, o.damping);
   p.hvp = [&](const nn::Vector& v) { return fvp.apply(v); };
   p.set_params = [&](const nn::Vector& t) { policy_set_params(policy, t); };
   p.evaluate = [&]() {
     TrialResult r;
     r.surrogate = policy_surrogate(policy, batch, nullptr);
+    if (hooks.objective_term) r.surrogate += hooks.objective_term(nullptr);
     r.kl = policy_mean_kl(policy, batch.obs, fvp.old_distribution(), nullptr);
     return r;
   };

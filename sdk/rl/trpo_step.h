@@ -63,6 +63,11 @@ StepDirection trpo_direction(const StepContext& c);
 struct TrpoStepHooks {
   DirectionRule direction;         // empty: trpo_direction
   std::function<bool()> feasible;  // empty: always; called with a trial installed
+  // trpo_step only: a term added to the maximized surrogate (the penalty
+  // baselines' -lambda D, imitation's -D), evaluated with the parameters
+  // installed; with a non-null grad also its gradient (called so once, at
+  // theta_old, in policy_get_params layout).
+  std::function<double(nn::Vector* grad)> objective_term;
 };
 
 struct TrpoStepStats {

@@ -21,6 +21,11 @@ const std::vector<std::string> kCurveColumns = {"surrogate", "expected_improveme
 
 TrpoLearner::TrpoLearner(const Config& cfg) : ActorCriticLearner(kOwner) {
   ConfigReader r(cfg, kOwner);
+  read_trpo_config(r, 0x7a3c19e5d2b4f681ull, {});
+}
+
+void TrpoLearner::read_trpo_config(ConfigReader& r, uint64_t rng_salt,
+                                   const std::vector<std::string>& extra_columns) {
   step_.max_kl = r.get_double("max_kl", 0.01, 1e-8, 10.0);
   step_.damping = static_cast<float>(r.get_double("damping", 0.01, 0.0, 1e3));
   step_.cg.max_iterations = static_cast<int>(r.get_int("cg_iters", 20, 1, 10000));
@@ -38,8 +43,14 @@ TrpoLearner::TrpoLearner(const Config& cfg) : ActorCriticLearner(kOwner) {
   critic_.epochs = static_cast<uint32_t>(r.get_int("critic_epochs", 5, 1, 10000));
   critic_.minibatch = static_cast<uint32_t>(r.get_int("critic_minibatch", 64, 1, 1 << 24));
   normalize_advantages_ = r.get_bool("normalize_advantages", false);
-  read_shared_config(r, /*normalize_reward_default=*/false, 0x7a3c19e5d2b4f681ull,
-                     kCurveColumns);
+  std::vector<std::string> columns = kCurveColumns;
+  columns.insert(columns.end(), extra_columns.begin(), extra_columns.end());
+  read_shared_config(r, /*normalize_reward_default=*/false, rng_salt, std::move(columns));
+}
+
+rl::TrpoStepStats TrpoLearner::policy_step(const rl::PolicyRef& p,
+                                           const rl::SurrogateBatch& batch) {
+  return rl::trpo_step(p, batch, step_);
 }
 
 void TrpoLearner::prepare() {
@@ -100,7 +111,7 @@ TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progres
     // log pi_old from the training path itself, so the ratio is exactly 1 at
     // theta_old (the collector's inference path may differ in the last bit).
     batch.old_log_prob = rl::policy_log_prob(p, batch);
-    stats.step = rl::trpo_step(p, batch, step_);
+    stats.step = policy_step(p, batch);
 
     const rl::PolicyDist d = rl::policy_distribution(p, batch.obs);
     stats.entropy = ac_.discrete() ? static_cast<double>(nn::categorical_entropy(d.logits).mean())
@@ -122,6 +133,8 @@ TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progres
   summarize_episodes(eps, &last_return_, &row);
   row.values = {stats.step.improvement, stats.step.expected_improvement, stats.step.kl,
                 stats.step.step_fraction, stats.critic.mse_after, stats.entropy};
+  const std::vector<double> extra = extra_curve_values();
+  row.values.insert(row.values.end(), extra.begin(), extra.end());
   return end_iteration(row, stats.critic.mse_after, progress);
 }
 

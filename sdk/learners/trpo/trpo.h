@@ -44,13 +44,28 @@ class TrpoLearner : public ActorCriticLearner {
   const TrpoIterationStats& last_stats() const { return last_stats_; }
   const rl::TrpoStepOptions& step_options() const { return step_; }
 
+ protected:
+  // For a learner built on TRPO's iteration (softguide): owner for messages,
+  // then read_trpo_config after its own keys.
+  explicit TrpoLearner(const char* owner) : ActorCriticLearner(owner) {}
+  // The trpo keys and the shared ones (finishes r); the curve gets
+  // extra_columns after trpo's.
+  void read_trpo_config(ConfigReader& r, uint64_t rng_salt,
+                        const std::vector<std::string>& extra_columns);
+  // The policy update of an iteration on the rollout (advantages in batch;
+  // the policy at theta_old): TRPO's step by default.
+  virtual rl::TrpoStepStats policy_step(const rl::PolicyRef& p, const rl::SurrogateBatch& batch);
+  // The values of the extra curve columns for the iteration just done.
+  virtual std::vector<double> extra_curve_values() const { return {}; }
+  rl::PolicyRef policy_ref();
+
+  rl::TrpoStepOptions step_;
+
  private:
   void prepare() override;  // the model and collector, then the critic optimizer (once)
   void describe_optimizer(StateArchive& ar, uint64_t t) override;
   uint64_t optimizer_steps() const override;
-  rl::PolicyRef policy_ref();
 
-  rl::TrpoStepOptions step_;
   rl::CriticFitOptions critic_;
   bool normalize_advantages_ = false;
   nn::Adam critic_adam_;  // critic=adam only

@@ -1,0 +1,74 @@
+// Soft expert guidance (Jing, Ma, Huang et al., "Reinforcement Learning from
+// Imperfect Demonstrations under Soft Expert Guidance", AAAI 2020): TRPO on
+// the env's (sparse) reward subject to the demonstration discrepancy
+// D(theta) <= d_k (rl/demo_discrepancy.h), the linearized problem solved
+// through its one-constraint dual (rl/constrained_step.h), a line search
+// that enforces the constraint, a recovery step (Adam on D until it is under
+// d_k) when the trust region holds no feasible point, and the tolerance
+// opened as d_{k+1} = (1 + eps) d_k (or the authors' code's schedules).
+//
+// Two baselines of the paper run on the same engine (mode): `penalty`
+// (maximize the surrogate minus lambda D, lambda fixed or annealed
+// linearly to 0) and `imitate` (MMD-IL: minimize D alone, no reward).
+// docs/learners/softguide.md has every key.
+#ifndef LFD_SDK_LEARNERS_SOFTGUIDE_SOFTGUIDE_H_
+#define LFD_SDK_LEARNERS_SOFTGUIDE_SOFTGUIDE_H_
+
+#include <string>
+#include <vector>
+
+#include "learners/trpo/trpo.h"
+#include "rl/constrained_step.h"
+#include "rl/demo_discrepancy.h"
+
+namespace lfd {
+
+struct SoftguideStats {
+  double discrepancy = NAN;  // D(theta_k) before the step
+  double tolerance = NAN;    // d_k
+  rl::ConstraintCase which = rl::ConstraintCase::kInactive;
+  double nu = NAN;           // the dual's nu (constrained mode)
+  uint32_t recovery_steps = 0;
+  double discrepancy_after = NAN;  // D after the step (or the recovery)
+};
+
+class SoftguideLearner : public TrpoLearner {
+ public:
+  enum class Mode { kConstrained, kPenalty, kImitate };
+  enum class Schedule { kGeometric, kLinear, kQuadratic };
+
+  explicit SoftguideLearner(const Config& cfg);
+
+  std::string algorithm() const override { return "softguide"; }
+  void add_demonstrations(const Dataset& ds) override;
+
+  // d_k of iteration k (0-based).
+  double tolerance(uint64_t k) const;
+  const SoftguideStats& last_guidance() const { return guide_; }
+
+ protected:
+  void describe_state(StateArchive& ar) override;
+
+ private:
+  rl::TrpoStepStats policy_step(const rl::PolicyRef& p, const rl::SurrogateBatch& batch) override;
+  std::vector<double> extra_curve_values() const override;
+  // The discrepancy on the demonstrations as the policy now sees them (the
+  // collector's observation statistics).
+  rl::DemoDiscrepancy discrepancy();
+  // Adam on D (the policy network) until D < d or recovery_steps_.
+  uint32_t recover(const rl::PolicyRef& p, rl::DemoDiscrepancy& disc, double d);
+
+  Mode mode_ = Mode::kConstrained;
+  rl::DiscrepancyOptions disc_;
+  double d0_ = 0.01, rate_ = 0.01, d_max_ = 10.0;
+  Schedule schedule_ = Schedule::kGeometric;
+  uint32_t recovery_steps_ = 500;
+  double recovery_lr_ = 1e-3;
+  double penalty_ = 1.0;
+  bool penalty_linear_ = false;
+  SoftguideStats guide_;
+};
+
+}  // namespace lfd
+
+#endif  // LFD_SDK_LEARNERS_SOFTGUIDE_SOFTGUIDE_H_
