@@ -5,13 +5,14 @@
 // finds its checkpoint resumes from it (so an interrupted table continues
 // where it stopped). With `--env`, the learner gets the env (for its
 // learning curve, when its config has `curve_file`) and the final policy is
-// evaluated on `--episodes` episodes from reset seed `--eval-seed`. Prints one
+// evaluated on `--episodes` episodes from reset seed `--eval-seed` (on
+// `--eval-env` instead when given). Prints one
 // JSON line: the run's identity, its wall time (this process only), the
 // evaluation and the policy's `level_weights` and `irpo_iterations` metadata
 // when it has them. Online learners (irpo) run the same way, in env steps.
 //
 //   capi_offline_bench --algo NAME --demos FILE [--env SPEC] [--episodes N]
-//       [--eval-seed N] [--label TEXT] [--checkpoint PATH]
+//       [--eval-seed N] [--eval-env SPEC] [--label TEXT] [--checkpoint PATH]
 //       [--checkpoint-every N] [--out POLICY.lfdp] [--config key=value]...
 #include <chrono>
 #include <cstdio>
@@ -29,7 +30,7 @@ using lfd::cpp::check;
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
                "capi_offline_bench: %s\nusage: capi_offline_bench --algo NAME --demos FILE "
-               "[--env SPEC] [--episodes N] [--eval-seed N] [--label TEXT] [--checkpoint PATH] "
+               "[--env SPEC] [--episodes N] [--eval-seed N] [--eval-env SPEC] [--label TEXT] [--checkpoint PATH] "
                "[--checkpoint-every N] [--out FILE] [--config key=value]...\n",
                why.c_str());
   std::exit(2);
@@ -54,7 +55,7 @@ std::string json_escape(const std::string& s) {
 }  // namespace
 
 int bench_main(int argc, char** argv) {
-  std::string algo, demos, env_spec, label, checkpoint, out;
+  std::string algo, demos, env_spec, eval_env_spec, label, checkpoint, out;
   uint32_t episodes = 20;
   uint64_t eval_seed = 1000000, every = 0;
   std::vector<std::pair<std::string, std::string>> config;
@@ -68,6 +69,8 @@ int bench_main(int argc, char** argv) {
       demos = v;
     } else if (k == "--env") {
       env_spec = v;
+    } else if (k == "--eval-env") {
+      eval_env_spec = v;
     } else if (k == "--episodes") {
       episodes = static_cast<uint32_t>(std::strtoul(v.c_str(), nullptr, 10));
     } else if (k == "--eval-seed") {
@@ -144,10 +147,16 @@ int bench_main(int argc, char** argv) {
     std::printf(", \"irpo_iterations\": \"%s\"", json_escape(iterations).c_str());
   if (env && episodes > 0) {
     lfd_eval_result ev = LFD_EVAL_RESULT_INIT;
-    check(lfd_evaluate(policy, env, episodes, eval_seed, &ev), "evaluate");
+    // The final evaluation may run on another variant of the env (the
+    // soft-guidance table trains on a sparse reward and reports the dense one).
+    lfd_env* eval_env = env;
+    if (!eval_env_spec.empty())
+      check(lfd_env_create(eval_env_spec.c_str(), nullptr, &eval_env), "eval env");
+    check(lfd_evaluate(policy, eval_env, episodes, eval_seed, &ev), "evaluate");
+    if (eval_env != env) lfd_env_destroy(eval_env);
     std::printf(", \"env\": \"%s\", \"episodes\": %u, \"return\": %.6g, \"return_std\": %.6g, "
                 "\"success\": %.6g, \"length\": %.6g",
-                json_escape(env_spec).c_str(), episodes, ev.mean_return, ev.std_return,
+                json_escape(eval_env_spec.empty() ? env_spec : eval_env_spec).c_str(), episodes, ev.mean_return, ev.std_return,
                 ev.success_rate, ev.mean_length);
   }
   std::printf("}\n");
