@@ -10,10 +10,11 @@ tables show.
 """
 import argparse
 import csv
-import glob
 import json
 import os
 import statistics
+
+from table_util import fmt, load_runs as load, stats
 
 MAIN = [("bc", "BC"), ("vpt", "VPT (fixed KL)"), ("tgrl", "TGRL-style (annealed KL)"),
         ("proto", "PROTO-style (EMA KL)"), ("irpo", "**IRPO**")]
@@ -29,26 +30,6 @@ PAPER = {"halfcheetah": {"bc": 4967.05, "vpt": 6690.12, "tgrl": 6850.23, "proto"
          "hopper": {"bc": 1673.42, "vpt": 2641.55, "tgrl": 2586.6, "proto": 2656.11,
                     "irpo": 3044.7},
          "reach": {"bc": -42.68, "vpt": -10.39, "tgrl": -9.34, "proto": -7.36, "irpo": -5.32}}
-
-
-def load(raw):
-    runs = {}
-    for path in glob.glob(os.path.join(raw, "*", "*_s*.json")):
-        r = json.load(open(path))
-        runs.setdefault((r["task"], r["method"]), []).append(r)
-    return runs
-
-
-def stats(xs):
-    if not xs:
-        return None
-    return (statistics.mean(xs), statistics.stdev(xs) if len(xs) > 1 else 0.0, len(xs))
-
-
-def fmt(s, digits=1):
-    if s is None:
-        return "—"
-    return "%.*f ± %.*f (%d)" % (digits, s[0], digits, s[1], s[2])
 
 
 def values(runs, task, method, key="return"):

@@ -10,10 +10,11 @@ says what the tables show.
 """
 import argparse
 import csv
-import glob
 import json
 import os
 import statistics
+
+from table_util import fmt, load_runs as load, stats
 
 MAIN = [("ppo", "PPO (sparse reward alone)"), ("mmd_il", "MMD-IL (imitation, no reward)"),
         ("pretrain", "Pre-train (BC, then PPO)"), ("penalty", "Penalty (λ·D, fixed)"),
@@ -35,26 +36,6 @@ PAPER = {"car": {"ppo": -0.74, "mmd_il": 82.99, "pretrain": 83.35, "penalty": -1
                     "penalty_ann": 1220.10, "softguide": 2329.89},
          "halfcheetah": {"ppo": 978.84, "mmd_il": 161.74, "pretrain": 3831.96,
                          "penalty": 1517.68, "penalty_ann": 2592.94, "softguide": 4106.69}}
-
-
-def load(raw):
-    runs = {}
-    for path in glob.glob(os.path.join(raw, "*", "*_s*.json")):
-        r = json.load(open(path))
-        runs.setdefault((r["task"], r["method"]), []).append(r)
-    return runs
-
-
-def stats(xs):
-    if not xs:
-        return None
-    return (statistics.mean(xs), statistics.stdev(xs) if len(xs) > 1 else 0.0, len(xs))
-
-
-def fmt(s, digits=1):
-    if s is None:
-        return "—"
-    return "%.*f ± %.*f (%d)" % (digits, s[0], digits, s[1], s[2])
 
 
 def main():

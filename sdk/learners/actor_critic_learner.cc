@@ -69,7 +69,11 @@ ActorCriticLearner::FreshModel ActorCriticLearner::build_model(const std::vector
 
 bool ActorCriticLearner::prepare_model() {
   if (prepared_) return false;
-  FreshModel m = build_model(demos_, set_.bc_init, set_.seed);
+  adopt_model(build_model(demos_, set_.bc_init, set_.seed));
+  return true;
+}
+
+void ActorCriticLearner::adopt_model(FreshModel&& m) {
   shape_ = m.shape;
   env_name_ = env_->spec().name;
   ac_ = std::move(m.ac);
@@ -77,7 +81,6 @@ bool ActorCriticLearner::prepare_model() {
   bc_init_ = m.bc;
   bc_init_digest_ = m.digest;
   prepared_ = true;
-  return true;
 }
 
 VecEnv& ActorCriticLearner::begin_iteration() {

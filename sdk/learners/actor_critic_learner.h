@@ -90,6 +90,9 @@ class ActorCriticLearner : public Learner {
   };
   FreshModel build_model(const std::vector<Dataset>& demos, const BcInitOptions& bc,
                          uint64_t seed) const;
+  // Makes m the learner's model (shape, model, collector, cloning stats,
+  // env name; prepared_ set). Cannot fail.
+  void adopt_model(FreshModel&& m);
   // The start of every iteration: LFD_E_STATE without an env, prepare(), the
   // env copies bound, the curve's clock running. Returns the vector env.
   VecEnv& begin_iteration();

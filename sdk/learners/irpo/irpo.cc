@@ -189,13 +189,7 @@ TrainReport IrpoLearner::clone(ProgressReporter& progress) {
   row.demo_success = succ / n;
   evaluate_model(m.ac, m.collector.obs_stats(), &row.bc_return, &row.bc_success);
 
-  shape_ = m.shape;
-  env_name_ = env_->spec().name;
-  ac_ = std::move(m.ac);
-  collector_ = std::move(m.collector);
-  bc_init_ = m.bc;
-  bc_init_digest_ = m.digest;
-  prepared_ = true;
+  adopt_model(std::move(m));
   demos_ = std::move(d);
   ref_ = ac_;
   kl_ = kl_template_;
