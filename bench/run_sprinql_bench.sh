@@ -158,14 +158,14 @@ run_one() {  # task n method seed
     rm -f "$out.tmp"
     return 1
   fi
-  /usr/bin/python3 -c 'import json,sys; r=json.loads(open(sys.argv[1]).read()); r.update(task=sys.argv[2], n=int(sys.argv[3]), method=sys.argv[4], seed=int(sys.argv[5]), commit=sys.argv[6], tree_clean=sys.argv[7]=="true", load=[float(sys.argv[8]), float(open("/proc/loadavg").read().split()[0])], cpu=open("/proc/cpuinfo").read().split("model name")[1].split("\n")[0].split(":", 1)[1].strip()); print(json.dumps(r))' \
-    "$out.tmp" "$task" "$n" "$m" "$seed" "$COMMIT" "$CLEAN" "$load0" >"$out.part" &&
-    mv "$out.part" "$out"
-  rm -f "$out.tmp" "$out.part"
-  echo "done $task n$n $m s$seed: $(cat "$out" | /usr/bin/python3 -c 'import json,sys; r=json.load(sys.stdin); print("return %.1f success %.2f, %.0f s" % (r["return"], r["success"], r["wall_s"]))')"
+  local summary
+  summary="$(/usr/bin/python3 "$ROOT/bench/annotate_run.py" "$out.tmp" "$out" "$load0" "$COMMIT" \
+    "$CLEAN" task="$task" n="$n" method="$m" seed="$seed")"
+  rm -f "$out.tmp"
+  echo "done $task n$n $m s$seed: $summary"
 }
 export -f run_one dataset method_args common_curve wbc_weights levels_of sizes_of goal_task
-export RAW WORK LFD RUN STEPS REWARD_STEPS COMMIT CLEAN
+export ROOT RAW WORK LFD RUN STEPS REWARD_STEPS COMMIT CLEAN
 
 jobs_file="$WORK/jobs.txt"
 : >"$jobs_file"
