@@ -157,7 +157,7 @@ def main():
       "evaluated with 10 episodes inside the learner), and D_k after the boost.")
     w("")
     w("| task | k | demos | demo return | demo success | BC return | BC success | best return | "
-      "best success | replaced / added / rejected | D_k return proxy: success |")
+      "best success | replaced / added / rejected | D_k success |")
     w("|---|---|---|---|---|---|---|---|---|---|---|")
     for t in tasks:
         its = [iterations(r) for r in runs.get((t, "irpo"), [])]

@@ -97,7 +97,7 @@ method_args() {  # method task seed csv
   local common="--config steps=$n --config curve_file=$csv --config eval_every=$((n / 20)) --config eval_episodes=5"
   case "$m" in
     softguide) echo "--algo softguide $common" ;;
-    softguide_l2) echo "--algo softguide --config discrepancy=l2 $common" ;;
+    softguide_mmd) echo "--algo softguide --config discrepancy=mmd $common" ;;
     softguide_d0_*) echo "--algo softguide --config tolerance=${m#softguide_d0_} $common" ;;
     softguide_eps_*) echo "--algo softguide --config tolerance_rate=${m#softguide_eps_} $common" ;;
     softguide_worse) echo "--algo softguide $common" ;;
@@ -106,6 +106,7 @@ method_args() {  # method task seed csv
     penalty) echo "--algo softguide --config mode=penalty $common" ;;
     penalty_ann) echo "--algo softguide --config mode=penalty --config penalty_schedule=linear $common" ;;
     mmd_il) echo "--algo softguide --config mode=imitate $common" ;;
+    pofd) echo "--algo softguide --config mode=pofd $common" ;;
     *) echo "run_softguide_bench: unknown method $m" >&2; exit 2 ;;
   esac | sed "s/\$/ --config seed=$seed/"
 }
@@ -152,14 +153,14 @@ for part in $PARTS; do
         for t in $TASKS_MAIN; do for m in softguide pretrain; do add "$t" "$m" "$s"; done; done
         if [[ " $SEEDS_OTHER " == *" $s "* ]]; then
           for t in $TASKS_MAIN; do
-            for m in ppo penalty penalty_ann mmd_il; do add "$t" "$m" "$s"; done
+            for m in ppo pofd penalty penalty_ann mmd_il; do add "$t" "$m" "$s"; done
           done
         fi
       done ;;
     ablations)
       for s in $SEEDS_OTHER; do
         for t in $TASKS_ABL; do
-          for m in softguide_l2 softguide_d0_0.001 softguide_d0_0.1 softguide_eps_0 softguide_eps_0.05 softguide_worse; do
+          for m in softguide_mmd softguide_d0_0.01 softguide_d0_0.5 softguide_eps_0 softguide_eps_0.05 softguide_worse; do
             add "$t" "$m" "$s"
           done
         done

@@ -17,10 +17,12 @@ import statistics
 from table_util import fmt, load_runs as load, stats
 
 MAIN = [("ppo", "PPO (sparse reward alone)"), ("mmd_il", "MMD-IL (imitation, no reward)"),
-        ("pretrain", "Pre-train (BC, then PPO)"), ("penalty", "Penalty (λ·D, fixed)"),
+        ("pretrain", "Pre-train (BC, then PPO)"), ("pofd", "POfD (discriminator shaping)"),
+        ("penalty", "Penalty (λ·D, fixed)"),
         ("penalty_ann", "Penalty + annealing"), ("softguide", "**Soft guidance**")]
-ABLATIONS = [("softguide", "default (MMD, d0 = 0.01, ε = 0.01)"), ("softguide_l2", "L2 discrepancy"),
-             ("softguide_d0_0.001", "d0 = 0.001"), ("softguide_d0_0.1", "d0 = 0.1"),
+ABLATIONS = [("softguide", "default (L2, d0 = 0.1·D(θ0), ε = 0.01)"),
+             ("softguide_mmd", "MMD (σ = 1) instead of L2"),
+             ("softguide_d0_0.01", "d0 = 0.01·D(θ0)"), ("softguide_d0_0.5", "d0 = 0.5·D(θ0)"),
              ("softguide_eps_0", "ε = 0 (tolerance never opens)"),
              ("softguide_eps_0.05", "ε = 0.05"),
              ("softguide_worse", "a worse demonstration")]
@@ -28,7 +30,7 @@ TASKS = [("car", "MountainCar (sparse)"), ("idp", "DoublePendulum (sparse height
          ("hopper", "Hopper (sparse progress)"), ("halfcheetah", "HalfCheetah (sparse progress)"),
          ("walker2d", "Walker2d (sparse progress)"), ("ant", "Ant (sparse progress)")]
 # The paper's table (seed slides): demo return, then per method.
-PAPER = {"car": {"ppo": -0.74, "mmd_il": 82.99, "pretrain": 83.35, "penalty": -120.29,
+PAPER = {"car": {"ppo": -0.74, "mmd_il": 82.99, "pretrain": 83.35, "pofd": 45.01, "penalty": -120.29,
                  "penalty_ann": 79.00, "softguide": 83.46},
          "idp": {"ppo": 302.77, "mmd_il": 218.43, "pretrain": 8928.79, "penalty": 1902.95,
                  "penalty_ann": 1671.78, "softguide": 9331.40},
@@ -60,10 +62,11 @@ def main():
     w("Every method trains on the task's SPARSE reward for %d env steps (%d on mountain car) and "
       "is evaluated on the DENSE return (20 deterministic episodes from reset seed 1000000), as "
       "the paper reports. Demonstrations: ONE trajectory per seed, recorded from the source "
-      "below, as the authors' files hold one. Soft guidance, MMD-IL and the penalty methods are "
+      "below, as the authors' files hold one. Soft guidance, MMD-IL, POfD and the penalty methods are "
       "the `softguide` learner (`mode` constrained, imitate, penalty; TRPO settings of `trpo`); "
-      "PPO and pre-train are `ppo` (pre-train: `bc_init_steps=2000 log_std_init=-1`). POfD is "
-      "not implemented yet." % (a.steps, a.steps_car))
+      "POfD is its `mode=pofd`; PPO and pre-train are `ppo` (pre-train: `bc_init_steps=2000 "
+      "log_std_init=-1`). D is the L2 discrepancy (the authors' code's default; MMD is an "
+      "ablation row)." % (a.steps, a.steps_car))
     w("")
     w("## The demonstrations")
     w("")

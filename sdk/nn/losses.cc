@@ -25,6 +25,25 @@ RowVector sample_scale(const Vector* w, Eigen::Index batch, const char* what) {
   return (w->transpose() * static_cast<float>(1.0 / sum)).eval();
 }
 
+double softplus(double x) { return x > 0 ? x + std::log1p(std::exp(-x)) : std::log1p(std::exp(x)); }
+
+float bce_with_logits(const Matrix& logits, const RowVector& labels, const Vector* w,
+                      Matrix* grad) {
+  if (logits.rows() != 1 || logits.cols() != labels.size())
+    fail(LFD_E_DIMENSION, "bce_with_logits: logits are %ldx%ld, labels 1x%ld (need 1 x B)",
+         static_cast<long>(logits.rows()), static_cast<long>(logits.cols()),
+         static_cast<long>(labels.size()));
+  const RowVector s = sample_scale(w, logits.cols(), "bce_with_logits");
+  if (grad) grad->resize(1, logits.cols());
+  double loss = 0;
+  for (Eigen::Index i = 0; i < logits.cols(); ++i) {
+    const double z = logits(0, i), y = labels[i];
+    loss += s[i] * (y * softplus(-z) + (1 - y) * softplus(z));
+    if (grad) (*grad)(0, i) = static_cast<float>(s[i] * (1.0 / (1.0 + std::exp(-z)) - y));
+  }
+  return static_cast<float>(loss);
+}
+
 float mse_loss(const Matrix& pred, const Matrix& target, const Vector* w, Matrix* grad) {
   if (pred.rows() != target.rows() || pred.cols() != target.cols())
     fail(LFD_E_DIMENSION, "mse_loss: prediction is %ldx%ld but target is %ldx%ld",

@@ -24,6 +24,15 @@ float mse_loss(const Matrix& pred, const Matrix& target, const Vector* w, Matrix
 // subgradient). Throws LFD_E_DIMENSION when shapes differ.
 float l2_norm_loss(const Matrix& pred, const Matrix& target, const Vector* w, Matrix* grad);
 
+// Binary cross-entropy on logits (1 x B) with labels y in {0, 1} (1 x B):
+// l_i = y_i softplus(-z_i) + (1 - y_i) softplus(z_i) = -log sigmoid(+-z_i),
+// computed stably; grad_i = s_i (sigmoid(z_i) - y_i). Throws LFD_E_DIMENSION
+// when the shapes differ or logits has more than one row.
+float bce_with_logits(const Matrix& logits, const RowVector& labels, const Vector* w,
+                      Matrix* grad);
+// softplus(x) = log(1 + e^x), stably.
+double softplus(double x);
+
 }  // namespace lfd::nn
 
 #endif  // LFD_SDK_NN_LOSSES_H_

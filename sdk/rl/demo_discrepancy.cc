@@ -84,7 +84,26 @@ DemoDiscrepancy::DemoDiscrepancy(const DiscrepancyOptions& o, nn::Matrix obs, nn
     fail(LFD_E_INVALID_ARGUMENT, "demonstration discrepancy: %lld states and %lld actions (need "
          "the same number, at least 2)", static_cast<long long>(obs_.cols()),
          static_cast<long long>(act_.cols()));
-  if (o.kind == DiscrepancyKind::kMmd) check_mmd_args(1, 1, 2, 2, o.bandwidth);
+  sigma_ = o.bandwidth;
+  if (o.kind == DiscrepancyKind::kMmd && !(o.bandwidth > 0)) {
+    // The median heuristic over an evenly spaced subset of the pairs.
+    const Eigen::Index n = obs_.cols(), m = std::min<Eigen::Index>(n, 1000);
+    Eigen::MatrixXd z(obs_.rows() + act_.rows(), m);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const Eigen::Index c = j * n / m;
+      z.col(j) << obs_.col(c).cast<double>(), act_.col(c).cast<double>();
+    }
+    const Eigen::MatrixXd d2 = sq_dist(z, z);
+    std::vector<double> dist;
+    dist.reserve(static_cast<size_t>(m * (m - 1) / 2));
+    for (Eigen::Index i = 0; i < m; ++i)
+      for (Eigen::Index j = i + 1; j < m; ++j) dist.push_back(std::sqrt(d2(i, j)));
+    std::nth_element(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(dist.size() / 2),
+                     dist.end());
+    sigma_ = dist[dist.size() / 2];
+    if (!(sigma_ > 0)) sigma_ = 1.0;  // all pairs equal: any scale will do
+  }
+  if (o.kind == DiscrepancyKind::kMmd) check_mmd_args(1, 1, 2, 2, sigma_);
   Rng none(0);
   resample(none);
 }
@@ -108,7 +127,7 @@ void DemoDiscrepancy::resample(Rng& rng) {
     const Eigen::MatrixXd s = sub_obs_.cast<double>();
     sub_sdist_ = sq_dist(s, s);
     Eigen::MatrixXd kyy = sq_dist(sub_act_, sub_act_) + sub_sdist_;
-    kyy = (-kyy / (2 * opt_.bandwidth * opt_.bandwidth)).array().exp().matrix();
+    kyy = (-kyy / (2 * sigma_ * sigma_)).array().exp().matrix();
     kyy.diagonal().setZero();
     const double m = static_cast<double>(idx.size());
     yy_ = kyy.sum() / (m * (m - 1));
@@ -135,7 +154,7 @@ double DemoDiscrepancy::evaluate(const PolicyRef& p, nn::Vector* grad) {
     value = diff.squaredNorm() / cnt;
     if (grad) g = 2.0 / cnt * diff;
   } else {
-    value = mmd2_core(mu, sub_act_, &sub_sdist_, &sub_sdist_, nullptr, opt_.bandwidth, &yy_,
+    value = mmd2_core(mu, sub_act_, &sub_sdist_, &sub_sdist_, nullptr, sigma_, &yy_,
                       grad ? &g : nullptr);
   }
   if (grad) {

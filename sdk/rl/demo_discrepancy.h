@@ -33,7 +33,10 @@ DiscrepancyKind parse_discrepancy(const std::string& s);
 
 struct DiscrepancyOptions {
   DiscrepancyKind kind = DiscrepancyKind::kMmd;
-  double bandwidth = 1.0;  // sigma of the MMD kernel (RLFrame: 1)
+  // sigma of the MMD kernel (RLFrame: 1); <= 0: the median heuristic, the
+  // median distance between the demonstrated (s, a) pairs (at most 1000 of
+  // them), so that the kernel sees the task's scale.
+  double bandwidth = 1.0;
   uint32_t samples = 0;    // demonstrated steps used per evaluation; 0 = all
 };
 
@@ -53,6 +56,8 @@ class DemoDiscrepancy {
   double evaluate(const PolicyRef& policy, nn::Vector* grad = nullptr);
 
   size_t size() const { return static_cast<size_t>(obs_.cols()); }
+  // The kernel bandwidth in use (the median heuristic's when asked for).
+  double bandwidth() const { return sigma_; }
   const DiscrepancyOptions& options() const { return opt_; }
 
  private:
@@ -62,6 +67,7 @@ class DemoDiscrepancy {
   Eigen::MatrixXd sub_act_;   // its actions (double)
   Eigen::MatrixXd sub_sdist_; // |s_i - s_j|^2 of the subset (MMD)
   double yy_ = 0;             // the demo-demo term of the subset (MMD), cached
+  double sigma_ = 1.0;
 };
 
 }  // namespace lfd::rl

@@ -88,6 +88,7 @@ TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progres
   TrpoIterationStats stats;
   try {
     collect_rollout(vec, &eps, progress);
+    shape_rollout();
 
     const rl::PolicyRef p = policy_ref();
     rl::SurrogateBatch batch;

@@ -55,6 +55,9 @@ class TrpoLearner : public ActorCriticLearner {
   // The policy update of an iteration on the rollout (advantages in batch;
   // the policy at theta_old): TRPO's step by default.
   virtual rl::TrpoStepStats policy_step(const rl::PolicyRef& p, const rl::SurrogateBatch& batch);
+  // After the rollout and its advantages, before the step: a learner that
+  // reshapes the rewards (POfD) changes buf_ and recomputes the advantages.
+  virtual void shape_rollout() {}
   // The values of the extra curve columns for the iteration just done.
   virtual std::vector<double> extra_curve_values() const { return {}; }
   rl::PolicyRef policy_ref();

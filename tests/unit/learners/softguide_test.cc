@@ -7,6 +7,7 @@
 
 #include "unit/status_of.h"
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -95,7 +96,9 @@ TEST(SoftguideTest, RecoveryReachesFeasibility) {
   auto env = make_env(kSparseCar, Config());
   const Dataset demo = one_demo(*env);
   SoftguideLearner l(Config{{"steps_per_rollout", "256"}, {"tolerance", "0.003"},
-                            {"tolerance_rate", "0"}, {"recovery_steps", "2000"}});
+                            {"tolerance_relative", "false"}, {"tolerance_rate", "0"},
+                            {"discrepancy", "mmd"},
+                            {"recovery_steps", "2000"}});
   l.add_demonstrations(demo);
   run(l, *env, 256);
   const SoftguideStats& g = l.last_guidance();
@@ -127,10 +130,30 @@ TEST(SoftguideTest, ImitationAndPenaltyModesPullTowardsTheDemonstration) {
   }
 }
 
+// POfD: the discriminator learns to tell the policy's pairs from the
+// demonstration's (better than chance, and better with training), and the
+// shaping -lambda log D is a bonus.
+TEST(SoftguideTest, PofdDiscriminatorLearnsAndShapesTheReward) {
+  auto env = make_env(kSparseCar, Config());
+  const Dataset demo = one_demo(*env);
+  SoftguideLearner l(Config{{"mode", "pofd"}, {"steps_per_rollout", "256"}, {"pofd_coef", "1"},
+                            {"pofd_steps", "50"}, {"discrepancy", "l2"}});
+  l.add_demonstrations(demo);
+  run(l, *env, 256);
+  const SoftguideStats first = l.last_guidance();
+  EXPECT_LT(first.disc_loss, std::log(2.0));  // better than chance
+  EXPECT_GT(first.shaping, 0.0);              // -log D >= 0
+  run(l, *env, 256 * 15);
+  EXPECT_LT(l.last_guidance().disc_loss, first.disc_loss);
+  EXPECT_GT(l.last_guidance().shaping, 0.0);
+}
+
 TEST(SoftguideTest, CheckpointResumeIsBitIdentical) {
   auto env = make_env(kSparseCar, Config());
   const Dataset demo = one_demo(*env);
-  const Config cfg = {{"steps_per_rollout", "128"}, {"hidden", "16"}, {"tolerance", "0.02"}};
+  for (const char* mode : {"constrained", "pofd"}) {
+  const Config cfg = {{"steps_per_rollout", "128"}, {"hidden", "16"}, {"tolerance", "0.5"},
+                      {"mode", mode}};
   SoftguideLearner whole(cfg);
   whole.add_demonstrations(demo);
   run(whole, *env, 4 * 128);
@@ -145,7 +168,8 @@ TEST(SoftguideTest, CheckpointResumeIsBitIdentical) {
     EXPECT_EQ(serialize_checkpoint(r->save_state()), serialize_checkpoint(whole.save_state()))
         << at;
     EXPECT_EQ(serialize_policy(r->export_policy()), serialize_policy(whole.export_policy()))
-        << at;
+        << mode << " " << at;
+  }
   }
 }
 

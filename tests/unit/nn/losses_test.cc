@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/error.h"
 #include "fd_check.h"
 
@@ -108,6 +110,34 @@ TEST(SampleScale, RejectsBadWeights) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), LFD_E_DIMENSION);
   }
+}
+
+// POfD's discriminator loss: the value by hand, stable at large logits, and
+// its gradient against finite differences.
+TEST(LossesTest, BceWithLogitsByHandStableAndItsGradient) {
+  Matrix z(1, 3);
+  z << 0.0f, 2.0f, -1.0f;
+  RowVector y(3);
+  y << 1.0f, 0.0f, 1.0f;
+  Matrix g;
+  const double expected = (std::log(2.0) + std::log1p(std::exp(2.0)) + std::log1p(std::exp(1.0))) / 3;
+  EXPECT_NEAR(bce_with_logits(z, y, nullptr, &g), expected, 1e-6);
+  const float h = 1e-3f;
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    Matrix zp = z, zm = z;
+    zp(0, i) += h;
+    zm(0, i) -= h;
+    const double fd = (bce_with_logits(zp, y, nullptr, nullptr) -
+                       bce_with_logits(zm, y, nullptr, nullptr)) / (2.0 * h);
+    EXPECT_NEAR(g(0, i), fd, 1e-4) << i;
+  }
+  Matrix big(1, 2);
+  big << 500.0f, -500.0f;
+  RowVector yb(2);
+  yb << 0.0f, 1.0f;
+  EXPECT_NEAR(bce_with_logits(big, yb, nullptr, nullptr), 500.0, 1e-3);
+  EXPECT_NEAR(softplus(-800.0), 0.0, 1e-300);
+  EXPECT_THROW(bce_with_logits(Matrix(2, 3), y, nullptr, nullptr), Error);
 }
 
 }  // namespace

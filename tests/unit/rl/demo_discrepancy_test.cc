@@ -116,6 +116,16 @@ TEST(DemoDiscrepancy, PolicyGradientMatchesFiniteDifferences) {
     const double fd = (up - dn) / (2.0 * h), an = static_cast<double>(g.dot(dir));
     EXPECT_NEAR(fd, an, 2e-2 * std::fabs(an) + 1e-4) << (kind == DiscrepancyKind::kL2 ? "l2" : "mmd");
   }
+  // The median heuristic: the median distance between the demonstrated
+  // (s, a) pairs.
+  {
+    nn::Matrix s3(1, 3), a3(1, 3);
+    s3 << 0, 0, 0;
+    a3 << 0, 1, 3;  // distances 1, 2, 3: median 2
+    DiscrepancyOptions m;
+    m.bandwidth = 0;
+    EXPECT_DOUBLE_EQ(DemoDiscrepancy(m, s3, a3).bandwidth(), 2.0);
+  }
   // Subsampling draws a subset of the given size.
   DiscrepancyOptions o;
   o.samples = 7;
