@@ -221,6 +221,9 @@ void SoftguideLearner::shape_with_discriminator() {
                                                                  : nullptr);
   const uint32_t od = shape_.obs_dim, ad = shape_.act_space.dim;
   const Eigen::Index n = static_cast<Eigen::Index>(buf_.size()), ne = d.obs.cols();
+  if (n == 0 || ne == 0)
+    fail(LFD_E_STATE, "%s: POfD needs demonstrated steps and a rollout (%lld and %lld)", kOwner,
+         static_cast<long long>(ne), static_cast<long long>(n));
   // The rollout's pairs, actions clipped as the env applies them.
   nn::Matrix pol(od + ad, n), exp(od + ad, ne);
   for (Eigen::Index i = 0; i < n; ++i) {
