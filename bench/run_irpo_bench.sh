@@ -133,14 +133,14 @@ run_one() {  # task method seed
     rm -f "$out.tmp"
     return 1
   fi
-  /usr/bin/python3 -c 'import json,sys; r=json.loads(open(sys.argv[1]).read()); r.update(task=sys.argv[2], method=sys.argv[3], seed=int(sys.argv[4]), commit=sys.argv[5], tree_clean=sys.argv[6]=="true", load=[float(sys.argv[7]), float(open("/proc/loadavg").read().split()[0])], cpu=open("/proc/cpuinfo").read().split("model name")[1].split("\n")[0].split(":", 1)[1].strip()); print(json.dumps(r))' \
-    "$out.tmp" "$task" "$m" "$seed" "$COMMIT" "$CLEAN" "$load0" >"$out.part" &&
-    mv "$out.part" "$out"
-  rm -f "$out.tmp" "$out.part"
-  echo "done $task $m s$seed: $(/usr/bin/python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); print("return %.1f success %.2f, %.0f s" % (r["return"], r["success"], r["wall_s"]))' "$out")"
+  local summary
+  summary="$(/usr/bin/python3 "$ROOT/bench/annotate_run.py" "$out.tmp" "$out" "$load0" "$COMMIT" \
+    "$CLEAN" task="$task" method="$m" seed="$seed")"
+  rm -f "$out.tmp"
+  echo "done $task $m s$seed: $summary"
 }
 export -f run_one dataset method_args task_keys demo_source demo_episodes goal_task
-export RAW WORK LFD RUN STEPS COMMIT CLEAN ITERATIONS
+export ROOT RAW WORK LFD RUN STEPS COMMIT CLEAN ITERATIONS
 
 jobs_file="$WORK/jobs.txt"
 : >"$jobs_file"
