@@ -28,3 +28,23 @@ foreach(src ${LFD_BENCH_SOURCES})
     target_link_libraries(bench_${name} PRIVATE benchmark::benchmark)
   endif()
 endforeach()
+
+# Smoke runs of the results-table drivers (DESIGN §5: a tiny budget of each,
+# so that a driver and its report cannot rot): the targets as built
+# (SKIP_BUILD=1), raw results, table and scratch in a fresh folder of the
+# build tree. The table's numbers mean nothing at these budgets.
+if(LFD_BUILD_TESTS AND TARGET lfd_mujoco)
+  set(smoke ${CMAKE_BINARY_DIR}/bench_smoke)
+  set(drivers
+    "irpo|STEPS=4096 TASKS_MAIN=reach SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=main"
+    "sprinql|STEPS=200 REWARD_STEPS=50 TASKS_N3=reach SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=n3")
+  foreach(entry ${drivers})
+    string(REPLACE "|" ";" parts "${entry}")
+    list(GET parts 0 name)
+    list(GET parts 1 vars)
+    set(dir ${smoke}/${name})
+    add_test(NAME bench_smoke.${name}
+      COMMAND sh -c "rm -rf '${dir}' && env SKIP_BUILD=1 JOBS=2 ${vars} RAW='${dir}/raw' OUT='${dir}/table.md' WORK='${dir}/work' '${CMAKE_SOURCE_DIR}/bench/run_${name}_bench.sh' '${CMAKE_BINARY_DIR}' && test -s '${dir}/table.md'")
+    set_tests_properties(bench_smoke.${name} PROPERTIES LABELS bench TIMEOUT 600)
+  endforeach()
+endif()

@@ -5,7 +5,7 @@
 #   PARTS="main ablations lambda" (default) picks the parts; JOBS=2 runs two at
 #   a time; STEPS=400000 is every RL method's env-step budget; TASKS_MAIN /
 #   TASKS_ABL / TASKS_LAMBDA and SEEDS_MAIN / SEEDS_OTHER narrow a run;
-#   REPORT_ONLY=1 only rewrites the table; RAW, OUT and WORK move the raw
+#   REPORT_ONLY=1 only rewrites the table; SKIP_BUILD=1 uses BUILD_DIR as it is; RAW, OUT and WORK move the raw
 #   results, the table and the scratch (datasets, checkpoints) elsewhere (a
 #   smoke run: STEPS=8192 TASKS_MAIN=reach SEEDS_MAIN=0 PARTS=main with RAW,
 #   OUT and WORK under /tmp).
@@ -34,7 +34,7 @@ RAW="${RAW:-$ROOT/docs/results/raw/irpo}"
 OUT="${OUT:-$ROOT/docs/results/irpo.md}"
 WORK="${WORK:-$BUILD/irpo_runs}"
 mkdir -p "$RAW" "$WORK"
-if [ "${REPORT_ONLY:-0}" != 1 ]; then
+if [ "${REPORT_ONLY:-0}" != 1 ] && [ "${SKIP_BUILD:-0}" != 1 ]; then
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$BUILD" -j"$(nproc)" --target lfd lfd_cli lfd_mujoco bench_capi_offline_bench >/dev/null
 fi

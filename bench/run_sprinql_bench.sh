@@ -5,7 +5,7 @@
 #   PARTS="n3 n2 ablations" (default) picks the parts; JOBS=2 runs two at a time;
 #   STEPS=20000 is every method's gradient-step budget (SPRINQL's reference
 #   reward trains REWARD_STEPS=2000 more); TASKS_N3 / TASKS_N2 / TASKS_ABL and
-#   SEEDS_MAIN / SEEDS_OTHER narrow a run; REPORT_ONLY=1 only rewrites the table;
+#   SEEDS_MAIN / SEEDS_OTHER narrow a run; REPORT_ONLY=1 only rewrites the table; SKIP_BUILD=1 uses BUILD_DIR as it is;
 #   RAW, OUT and WORK move the raw results, the table and the scratch (datasets,
 #   checkpoints) elsewhere (a smoke run: STEPS=200 REWARD_STEPS=50 TASKS_N3=hopper
 #   SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=n3 with RAW, OUT and WORK under /tmp).
@@ -32,7 +32,7 @@ RAW="${RAW:-$ROOT/docs/results/raw/sprinql}"
 OUT="${OUT:-$ROOT/docs/results/sprinql.md}"
 WORK="${WORK:-$BUILD/sprinql_runs}"
 mkdir -p "$RAW" "$WORK"
-if [ "${REPORT_ONLY:-0}" != 1 ]; then
+if [ "${REPORT_ONLY:-0}" != 1 ] && [ "${SKIP_BUILD:-0}" != 1 ]; then
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$BUILD" -j"$(nproc)" --target lfd lfd_cli lfd_mujoco bench_capi_offline_bench >/dev/null
 fi
