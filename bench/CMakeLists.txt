@@ -37,7 +37,8 @@ if(LFD_BUILD_TESTS AND TARGET lfd_mujoco)
   set(smoke ${CMAKE_BINARY_DIR}/bench_smoke)
   set(drivers
     "irpo|STEPS=4096 TASKS_MAIN=reach SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=main"
-    "sprinql|STEPS=200 REWARD_STEPS=50 TASKS_N3=reach SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=n3")
+    "sprinql|STEPS=200 REWARD_STEPS=50 TASKS_N3=reach SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=n3"
+    "softguide|STEPS=4096 STEPS_CAR=4096 TASKS_MAIN=car SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=main")
   foreach(entry ${drivers})
     string(REPLACE "|" ";" parts "${entry}")
     list(GET parts 0 name)

@@ -6,7 +6,7 @@
 #   STEPS=300000 is every method's env-step budget on the MuJoCo tasks (STEPS_CAR
 #   on mountain car); TASKS_MAIN / TASKS_ABL, SEEDS_MAIN (softguide, pre-train)
 #   and SEEDS_OTHER (the rest) narrow a run; REPORT_ONLY=1 only rewrites the
-#   table; RAW, OUT and WORK move the raw results, the table and the scratch
+#   table; SKIP_BUILD=1 uses BUILD_DIR as it is; RAW, OUT and WORK move the raw results, the table and the scratch
 #   elsewhere (a smoke run: STEPS=4096 STEPS_CAR=4096 TASKS_MAIN=car SEEDS_MAIN=0
 #   SEEDS_OTHER=0 PARTS=main with RAW, OUT and WORK under /tmp).
 #
@@ -33,7 +33,7 @@ RAW="${RAW:-$ROOT/docs/results/raw/softguide}"
 OUT="${OUT:-$ROOT/docs/results/softguide.md}"
 WORK="${WORK:-$BUILD/softguide_runs}"
 mkdir -p "$RAW" "$WORK"
-if [ "${REPORT_ONLY:-0}" != 1 ]; then
+if [ "${REPORT_ONLY:-0}" != 1 ] && [ "${SKIP_BUILD:-0}" != 1 ]; then
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$BUILD" -j"$(nproc)" --target lfd lfd_cli lfd_mujoco bench_capi_offline_bench >/dev/null
 fi
@@ -133,14 +133,14 @@ run_one() {  # task method seed
     rm -f "$out.tmp"
     return 1
   fi
-  /usr/bin/python3 -c 'import json,sys; r=json.loads(open(sys.argv[1]).read()); r.update(task=sys.argv[2], method=sys.argv[3], seed=int(sys.argv[4]), commit=sys.argv[5], tree_clean=sys.argv[6]=="true", demo=sys.argv[8], load=[float(sys.argv[7]), float(open("/proc/loadavg").read().split()[0])], cpu=open("/proc/cpuinfo").read().split("model name")[1].split("\n")[0].split(":", 1)[1].strip()); print(json.dumps(r))' \
-    "$out.tmp" "$task" "$m" "$seed" "$COMMIT" "$CLEAN" "$load0" "$data" >"$out.part" &&
-    mv "$out.part" "$out"
-  rm -f "$out.tmp" "$out.part"
-  echo "done $task $m s$seed: $(/usr/bin/python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); print("dense return %.1f success %.2f, %.0f s" % (r["return"], r["success"], r["wall_s"]))' "$out")"
+  local summary
+  summary="$(/usr/bin/python3 "$ROOT/bench/annotate_run.py" "$out.tmp" "$out" "$load0" "$COMMIT" \
+    "$CLEAN" task="$task" method="$m" seed="$seed" demo="$data")"
+  rm -f "$out.tmp"
+  echo "done $task $m s$seed: dense $summary"
 }
 export -f run_one dataset method_args demo_source worse_source dense_env sparse_env steps_of
-export RAW WORK LFD RUN STEPS STEPS_CAR COMMIT CLEAN
+export ROOT RAW WORK LFD RUN STEPS STEPS_CAR COMMIT CLEAN
 
 jobs_file="$WORK/jobs.txt"
 : >"$jobs_file"
