@@ -33,15 +33,9 @@ ITERATIONS="${ITERATIONS:-3}"
 RAW="${RAW:-$ROOT/docs/results/raw/irpo}"
 OUT="${OUT:-$ROOT/docs/results/irpo.md}"
 WORK="${WORK:-$BUILD/irpo_runs}"
-mkdir -p "$RAW" "$WORK"
-if [ "${REPORT_ONLY:-0}" != 1 ] && [ "${SKIP_BUILD:-0}" != 1 ]; then
-  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$BUILD" -j"$(nproc)" --target lfd lfd_cli lfd_mujoco bench_capi_offline_bench >/dev/null
-fi
-LFD="$BUILD/bin/lfd"
-RUN="$BUILD/bench/capi_offline_bench"
-COMMIT="$(git -C "$ROOT" rev-parse --short HEAD)"
-CLEAN="$(test -z "$(git -C "$ROOT" status --porcelain --untracked-files=no)" && echo true || echo false)"
+# shellcheck source=bench/table_common.sh
+source "$ROOT/bench/table_common.sh"
+table_setup lfd lfd_cli lfd_mujoco bench_capi_offline_bench
 
 # The demonstrations of each task: clearly imperfect (docs/results/irpo.md
 # reports their return and success against the expert's).

@@ -32,15 +32,9 @@ SEEDS_OTHER="${SEEDS_OTHER:-0 1 2}"
 RAW="${RAW:-$ROOT/docs/results/raw/softguide}"
 OUT="${OUT:-$ROOT/docs/results/softguide.md}"
 WORK="${WORK:-$BUILD/softguide_runs}"
-mkdir -p "$RAW" "$WORK"
-if [ "${REPORT_ONLY:-0}" != 1 ] && [ "${SKIP_BUILD:-0}" != 1 ]; then
-  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$BUILD" -j"$(nproc)" --target lfd lfd_cli lfd_mujoco bench_capi_offline_bench >/dev/null
-fi
-LFD="$BUILD/bin/lfd"
-RUN="$BUILD/bench/capi_offline_bench"
-COMMIT="$(git -C "$ROOT" rev-parse --short HEAD)"
-CLEAN="$(test -z "$(git -C "$ROOT" status --porcelain --untracked-files=no)" && echo true || echo false)"
+# shellcheck source=bench/table_common.sh
+source "$ROOT/bench/table_common.sh"
+table_setup lfd lfd_cli lfd_mujoco bench_capi_offline_bench
 
 dense_env() {
   case "$1" in

@@ -84,14 +84,16 @@ double SoftguideLearner::tolerance(uint64_t k) const {
   return std::min(d, d_max_);
 }
 
-rl::DemoDiscrepancy SoftguideLearner::discrepancy() {
+BcInitData SoftguideLearner::demo_data() const {
   if (demos_.empty())
     fail(LFD_E_STATE, "%s needs demonstrations; call lfd_learner_add_demonstrations first",
          kOwner);
-  const Transitions t = Transitions::from(demos_);
-  const BcInitData d = bc_init_data(t, shape_.act_space,
-                                    set_.collector.normalize_obs ? &collector_.obs_stats()
-                                                                 : nullptr);
+  return bc_init_data(Transitions::from(demos_), shape_.act_space,
+                      set_.collector.normalize_obs ? &collector_.obs_stats() : nullptr);
+}
+
+rl::DemoDiscrepancy SoftguideLearner::discrepancy() {
+  const BcInitData d = demo_data();
   rl::DemoDiscrepancy disc(disc_, d.obs, d.act);
   Rng subset(set_.seed ^ kSubsetSalt ^ iteration_);
   disc.resample(subset);
@@ -212,13 +214,7 @@ void SoftguideLearner::shape_rollout() {
 }
 
 void SoftguideLearner::shape_with_discriminator() {
-  if (demos_.empty())
-    fail(LFD_E_STATE, "%s needs demonstrations; call lfd_learner_add_demonstrations first",
-         kOwner);
-  const Transitions t = Transitions::from(demos_);
-  const BcInitData d = bc_init_data(t, shape_.act_space,
-                                    set_.collector.normalize_obs ? &collector_.obs_stats()
-                                                                 : nullptr);
+  const BcInitData d = demo_data();
   const uint32_t od = shape_.obs_dim, ad = shape_.act_space.dim;
   const Eigen::Index n = static_cast<Eigen::Index>(buf_.size()), ne = d.obs.cols();
   if (n == 0 || ne == 0)

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "learners/bc_init.h"
 #include "learners/trpo/trpo.h"
 #include "rl/constrained_step.h"
 #include "rl/demo_discrepancy.h"
@@ -61,8 +62,11 @@ class SoftguideLearner : public TrpoLearner {
   void ensure_discriminator();
   void shape_with_discriminator();
   std::vector<double> extra_curve_values() const override;
-  // The discrepancy on the demonstrations as the policy now sees them (the
-  // collector's observation statistics).
+  // The demonstrations as the policy now sees them (the collector's
+  // observation statistics; actions clipped into the bounds). LFD_E_STATE
+  // without any.
+  BcInitData demo_data() const;
+  // The discrepancy on them.
   rl::DemoDiscrepancy discrepancy();
   // Adam on D (the policy network) until D < d or recovery_steps_.
   uint32_t recover(const rl::PolicyRef& p, rl::DemoDiscrepancy& disc, double d);
