@@ -114,26 +114,12 @@ run_one() {  # task method seed
   data="$(dataset "$task" "$seed")"
   csv="$RAW/$task/${m}_s$seed.csv"
   args="$(method_args "$m" "$task" "$seed" "$csv")"
-  local load0
-  load0="$(cut -d' ' -f1 /proc/loadavg)"
-  # A run that fails or is killed leaves no result file (only its checkpoint,
-  # from which the next invocation resumes): the result is written aside and
-  # moved into place once complete.
   # shellcheck disable=SC2086
-  if ! "$RUN" $args --demos "$data" --env "mujoco:$task" --episodes 30 --eval-seed 1000000 \
-    --label "$m" --checkpoint "$WORK/ckpt/${task}_${m}_s$seed.lfdc" \
-    --checkpoint-every 20480 >"$out.tmp"; then
-    echo "failed $task $m s$seed" >&2
-    rm -f "$out.tmp"
-    return 1
-  fi
-  local summary
-  summary="$(/usr/bin/python3 "$ROOT/bench/annotate_run.py" "$out.tmp" "$out" "$load0" "$COMMIT" \
-    "$CLEAN" task="$task" method="$m" seed="$seed")"
-  rm -f "$out.tmp"
-  echo "done $task $m s$seed: $summary"
+  table_run "$out" "$task $m s$seed" "task=$task method=$m seed=$seed" $args --demos "$data" \
+    --env "mujoco:$task" --episodes 30 --eval-seed 1000000 --label "$m" \
+    --checkpoint "$WORK/ckpt/${task}_${m}_s$seed.lfdc" --checkpoint-every 20480
 }
-export -f run_one dataset method_args task_keys demo_source demo_episodes goal_task
+export -f run_one table_run dataset method_args task_keys demo_source demo_episodes goal_task
 export ROOT RAW WORK LFD RUN STEPS COMMIT CLEAN ITERATIONS
 
 jobs_file="$WORK/jobs.txt"

@@ -117,23 +117,13 @@ run_one() {  # task method seed
   else data="$(dataset "$task" "$seed")"; fi
   csv="$RAW/$task/${m}_s$seed.csv"
   args="$(method_args "$m" "$task" "$seed" "$csv")"
-  local load0
-  load0="$(cut -d' ' -f1 /proc/loadavg)"
   # shellcheck disable=SC2086
-  if ! "$RUN" $args --demos "$data" --env "$(sparse_env "$task")" --eval-env "$(dense_env "$task")" \
-    --episodes 20 --eval-seed 1000000 --label "$m" --checkpoint "$WORK/ckpt/${task}_${m}_s$seed.lfdc" \
-    --checkpoint-every 20480 >"$out.tmp"; then
-    echo "failed $task $m s$seed" >&2
-    rm -f "$out.tmp"
-    return 1
-  fi
-  local summary
-  summary="$(/usr/bin/python3 "$ROOT/bench/annotate_run.py" "$out.tmp" "$out" "$load0" "$COMMIT" \
-    "$CLEAN" task="$task" method="$m" seed="$seed" demo="$data")"
-  rm -f "$out.tmp"
-  echo "done $task $m s$seed: dense $summary"
+  table_run "$out" "$task $m s$seed" "task=$task method=$m seed=$seed demo=$data" $args \
+    --demos "$data" --env "$(sparse_env "$task")" --eval-env "$(dense_env "$task")" \
+    --episodes 20 --eval-seed 1000000 --label "$m" \
+    --checkpoint "$WORK/ckpt/${task}_${m}_s$seed.lfdc" --checkpoint-every 20480
 }
-export -f run_one dataset method_args demo_source worse_source dense_env sparse_env steps_of
+export -f run_one table_run dataset method_args demo_source worse_source dense_env sparse_env steps_of
 export ROOT RAW WORK LFD RUN STEPS STEPS_CAR COMMIT CLEAN
 
 jobs_file="$WORK/jobs.txt"

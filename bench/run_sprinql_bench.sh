@@ -139,26 +139,12 @@ run_one() {  # task n method seed
   data="$(dataset "$task" "$n" "$seed")"
   csv="$RAW/$task/n${n}_${m}_s$seed.csv"
   args="$(method_args "$m" "$task" "$seed" "$n" "$csv")"
-  local load0
-  load0="$(cut -d' ' -f1 /proc/loadavg)"
   # shellcheck disable=SC2086
-  # A run that fails or is killed leaves no result file (only its checkpoint,
-  # from which the next invocation resumes): the result is written aside and
-  # moved into place once complete.
-  if ! "$RUN" $args --demos "$data" --env "mujoco:$task" --episodes 30 --eval-seed 1000000 \
-    --label "$m" --checkpoint "$WORK/ckpt/${task}_n${n}_${m}_s$seed.lfdc" \
-    --checkpoint-every 5000 >"$out.tmp"; then
-    echo "failed $task n$n $m s$seed" >&2
-    rm -f "$out.tmp"
-    return 1
-  fi
-  local summary
-  summary="$(/usr/bin/python3 "$ROOT/bench/annotate_run.py" "$out.tmp" "$out" "$load0" "$COMMIT" \
-    "$CLEAN" task="$task" n="$n" method="$m" seed="$seed")"
-  rm -f "$out.tmp"
-  echo "done $task n$n $m s$seed: $summary"
+  table_run "$out" "$task n$n $m s$seed" "task=$task n=$n method=$m seed=$seed" $args \
+    --demos "$data" --env "mujoco:$task" --episodes 30 --eval-seed 1000000 --label "$m" \
+    --checkpoint "$WORK/ckpt/${task}_n${n}_${m}_s$seed.lfdc" --checkpoint-every 5000
 }
-export -f run_one dataset method_args common_curve wbc_weights levels_of sizes_of goal_task
+export -f run_one table_run dataset method_args common_curve wbc_weights levels_of sizes_of goal_task
 export ROOT RAW WORK LFD RUN STEPS REWARD_STEPS COMMIT CLEAN
 
 jobs_file="$WORK/jobs.txt"

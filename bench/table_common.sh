@@ -14,3 +14,25 @@ table_setup() {
   COMMIT="$(git -C "$ROOT" rev-parse --short HEAD)"
   CLEAN="$(test -z "$(git -C "$ROOT" status --porcelain --untracked-files=no)" && echo true || echo false)"
 }
+
+# table_run OUT LABEL FIELDS ARG...: one raw run. capi_offline_bench ARG... writes
+# OUT.tmp; bench/annotate_run.py adds FIELDS (space-separated key=value), the
+# commit, the tree state, the load and the CPU, and moves it to OUT; prints
+# "done LABEL: return ...". A run that fails leaves no OUT (prints "failed
+# LABEL", returns 1); a killed one leaves only its checkpoint, from which the
+# next invocation resumes. Drivers export it with their run_one.
+table_run() {
+  local out=$1 label=$2 fields=$3 load0 summary
+  shift 3
+  load0="$(cut -d' ' -f1 /proc/loadavg)"
+  if ! "$RUN" "$@" >"$out.tmp"; then
+    echo "failed $label" >&2
+    rm -f "$out.tmp"
+    return 1
+  fi
+  # shellcheck disable=SC2086
+  summary="$(/usr/bin/python3 "$ROOT/bench/annotate_run.py" "$out.tmp" "$out" "$load0" \
+    "$COMMIT" "$CLEAN" $fields)"
+  rm -f "$out.tmp"
+  echo "done $label: $summary"
+}
