@@ -67,15 +67,7 @@ dataset() {  # task seed -> path (generated once)
 
 # The expert's and the demonstrations' references (50 episodes each, seeds
 # apart from every training and evaluation seed).
-references() {
-  local task=$1 out="$RAW/$1/references.json"
-  [ -f "$out" ] && return
-  mkdir -p "$RAW/$task"
-  "$LFD" demos generate --env "mujoco:$task" --levels "expert,$(demo_source "$task")" \
-    --episodes 50 --seed 555555 -o "$WORK/ref_$task.lfdd" --force >/dev/null
-  "$LFD" demos stats "$WORK/ref_$task.lfdd" --json >"$out.tmp"
-  mv "$out.tmp" "$out"
-}
+references() { table_references "$1" "mujoco:$1" "expert,$(demo_source "$1")" 50; }
 
 # Method -> learner and config. Every RL method spends STEPS env steps on the
 # PPO engine with the same network and PPO keys; IRPO splits them over

@@ -74,14 +74,8 @@ dataset() {  # task seed [source] -> path (generated once)
   echo "$out"
 }
 
-references() {  # the expert's and the demonstrator's dense returns (20 episodes each)
-  local task=$1 out="$RAW/$1/references.json"
-  [ -f "$out" ] && return
-  mkdir -p "$RAW/$task"
-  "$LFD" demos generate --env "$(dense_env "$task")" --levels "expert,$(demo_source "$task")" \
-    --episodes 20 --seed 555555 -o "$WORK/ref_$task.lfdd" --force >/dev/null
-  "$LFD" demos stats "$WORK/ref_$task.lfdd" --json >"$out.tmp"
-  mv "$out.tmp" "$out"
+references() {  # the expert's and the demonstrator's dense returns
+  table_references "$1" "$(dense_env "$1")" "expert,$(demo_source "$1")" 20
 }
 
 # Method -> learner and config; every method spends the task's budget.

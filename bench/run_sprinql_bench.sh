@@ -76,15 +76,7 @@ dataset() {  # task n seed -> path (generated once)
 
 # The expert and random references of the score (their returns over 50 episodes each,
 # seeds apart from every training and evaluation seed).
-references() {
-  local task=$1 out="$RAW/$1/references.json"
-  [ -f "$out" ] && return
-  mkdir -p "$RAW/$task"
-  "$LFD" demos generate --env "mujoco:$task" --levels expert,random --episodes 50 \
-    --seed 555555 -o "$WORK/ref_$task.lfdd" --force >/dev/null
-  "$LFD" demos stats "$WORK/ref_$task.lfdd" --json >"$out.tmp"
-  mv "$out.tmp" "$out"
-}
+references() { table_references "$1" "mujoco:$1" expert,random 50; }
 
 # Method -> learner and config (every gradient-step method trains STEPS steps;
 # hidden 256,256 as the papers; SPRINQL's minibatch is 64 per level and 4 CQL

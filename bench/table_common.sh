@@ -36,3 +36,17 @@ table_run() {
   rm -f "$out.tmp"
   echo "done $label: $summary"
 }
+
+# table_references TASK ENV LEVELS EPISODES: RAW/TASK/references.json, the
+# per-level returns of `lfd demos generate --env ENV --levels LEVELS` over
+# EPISODES episodes each from seed 555555 (apart from every training and
+# evaluation seed); made once.
+table_references() {
+  local task=$1 env=$2 levels=$3 episodes=$4 out="$RAW/$1/references.json"
+  [ -f "$out" ] && return
+  mkdir -p "$RAW/$task"
+  "$LFD" demos generate --env "$env" --levels "$levels" --episodes "$episodes" --seed 555555 \
+    -o "$WORK/ref_$task.lfdd" --force >/dev/null
+  "$LFD" demos stats "$WORK/ref_$task.lfdd" --json >"$out.tmp"
+  mv "$out.tmp" "$out"
+}
