@@ -10,6 +10,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 
@@ -49,6 +50,19 @@ TEST(KillTest, ASaveKilledAtAnyMomentLeavesTheOldOrTheNewFile) {
   ASSERT_NE(image_a, image_b);
   ASSERT_LFD_OK(lfd_dataset_save(a, target.c_str()));
 
+  // The kill window: three times the slowest of a few saves here (at least
+  // 3 ms), so that kills fall inside and between saves however slow this
+  // machine or build is (a sanitized build under load saves far slower).
+  long window_ns = 3000000;
+  for (int i = 0; i < 5; ++i) {
+    timespec t0{}, t1{};
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    ASSERT_LFD_OK(lfd_dataset_save(i % 2 ? a : b, target.c_str()));
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    const long ns = (t1.tv_sec - t0.tv_sec) * 1000000000L + (t1.tv_nsec - t0.tv_nsec);
+    window_ns = std::max(window_ns, 3 * ns);
+  }
+  ASSERT_LFD_OK(lfd_dataset_save(a, target.c_str()));
   uint64_t rng = 12345;
   int kills = 0, saw_a = 0, saw_b = 0;
   size_t temporaries = 0;
@@ -60,7 +74,8 @@ TEST(KillTest, ASaveKilledAtAnyMomentLeavesTheOldOrTheNewFile) {
         if (lfd_dataset_save(i % 2 ? a : b, target.c_str()) != LFD_OK) _exit(3);
     }
     rng = rng * 6364136223846793005ull + 1442695040888963407ull;
-    timespec ts{0, static_cast<long>((rng >> 33) % 3000000)};  // 0..3 ms
+    const long delay = static_cast<long>((rng >> 33) % static_cast<uint64_t>(window_ns));
+    timespec ts{delay / 1000000000L, delay % 1000000000L};
     nanosleep(&ts, nullptr);
     ASSERT_EQ(kill(child, SIGKILL), 0);
     int status = 0;
