@@ -170,7 +170,7 @@ TEST(IrpoTest, BudgetIsSplitOverIterationsAndTheWarmupKeepsTheActor) {
 TEST(IrpoTest, BeatsBehaviorCloningOnNoisyDemonstrations) {
   auto env = make_env("builtin:point_reach", Config());
   const Dataset demos = noisy_demos(*env, 20, 0.8f, 0);
-  IrpoLearner irpo(Config{{"iterations", "3"}, {"steps", "60000"}, {"steps_per_rollout", "1024"}});
+  IrpoLearner irpo(Config{{"iterations", "3"}, {"steps", "30000"}, {"steps_per_rollout", "1024"}});
   irpo.add_demonstrations(demos);
   run(irpo, *env, 0);
   BcLearner bc(Config{{"loss", "gaussian_nll"}});
