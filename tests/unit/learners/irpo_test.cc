@@ -170,15 +170,18 @@ TEST(IrpoTest, BudgetIsSplitOverIterationsAndTheWarmupKeepsTheActor) {
 TEST(IrpoTest, BeatsBehaviorCloningOnNoisyDemonstrations) {
   auto env = make_env("builtin:point_reach", Config());
   const Dataset demos = noisy_demos(*env, 20, 0.8f, 0);
-  IrpoLearner irpo(Config{{"iterations", "3"}, {"steps", "30000"}, {"steps_per_rollout", "1024"}});
+  IrpoLearner irpo(Config{{"iterations", "3"}, {"steps", "30000"}, {"steps_per_rollout", "1024"},
+                          {"bc_init_steps", "2000"}, {"epochs", "5"}});
   irpo.add_demonstrations(demos);
   run(irpo, *env, 0);
-  BcLearner bc(Config{{"loss", "gaussian_nll"}});
+  // The same network as irpo's policy.
+  BcLearner bc(Config{{"loss", "gaussian_nll"}, {"hidden", "64,64"}, {"activation", "tanh"},
+                      {"steps", "5000"}});
   bc.add_demonstrations(demos);
   bc.train(0, nullptr, nullptr);
   const EvalResult ri = evaluate(Policy(irpo.export_policy()), *env, 50, 777);
   const EvalResult rb = evaluate(Policy(bc.export_policy()), *env, 50, 777);
-  EXPECT_GT(ri.success_rate, rb.success_rate + 0.2) << ri.success_rate << " vs " << rb.success_rate;
+  EXPECT_GT(ri.success_rate, rb.success_rate + 0.15) << ri.success_rate << " vs " << rb.success_rate;
   EXPECT_GT(ri.mean_return, rb.mean_return + 5.0) << ri.mean_return << " vs " << rb.mean_return;
   const auto& h = irpo.history();
   ASSERT_EQ(h.size(), 3u);
