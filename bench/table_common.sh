@@ -11,8 +11,13 @@ table_setup() {
   fi
   LFD="$BUILD/bin/lfd"
   RUN="$BUILD/bench/capi_offline_bench"
-  COMMIT="$(git -C "$ROOT" rev-parse --short HEAD)"
-  CLEAN="$(test -z "$(git -C "$ROOT" status --porcelain --untracked-files=no)" && echo true || echo false)"
+  # Outside a git checkout (or without git) the runs say "unknown" and "false".
+  COMMIT="$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+  CLEAN=false
+  if git -C "$ROOT" rev-parse --git-dir >/dev/null 2>&1 &&
+    test -z "$(git -C "$ROOT" status --porcelain --untracked-files=no 2>/dev/null)"; then
+    CLEAN=true
+  fi
 }
 
 # table_run OUT LABEL FIELDS ARG...: one raw run. capi_offline_bench ARG... writes
