@@ -114,6 +114,8 @@ def main():
         w("| %s | " % name + " | ".join(fmt(stats(values(runs, t, m))) for t in tasks) + " |")
     w("| IRPO without boosting | " +
       " | ".join(fmt(stats(values(runs, t, "irpo_noboost"))) for t in tasks) + " |")
+    w("| IRPO, 4 iterations | " +
+      " | ".join(fmt(stats(values(runs, t, "irpo_k4"))) for t in tasks) + " |")
     w("| paper: BC / best baseline / IRPO | " + " | ".join(
         ("%.0f / %.0f / %.0f" % (PAPER[t]["bc"], max(PAPER[t][b] for b in BASELINES),
                                  PAPER[t]["irpo"]) if t in PAPER else "—") for t in tasks) + " |")
@@ -156,11 +158,11 @@ def main():
       "(D_{k−1}), the BC policy of that iteration and the best policy kept so far (both "
       "evaluated with 10 episodes inside the learner), and D_k after the boost.")
     w("")
-    w("| task | k | demos | demo return | demo success | BC return | BC success | best return | "
-      "best success | replaced / added / rejected | D_k success |")
+    w("| task (run) | k | demos | demo return | demo success | BC return | BC success | "
+      "best return | best success | replaced / added / rejected | D_k success |")
     w("|---|---|---|---|---|---|---|---|---|---|---|")
-    for t in tasks:
-        its = [iterations(r) for r in runs.get((t, "irpo"), [])]
+    for t, m in [(t, m) for m in ("irpo", "irpo_k4") for t in tasks]:
+        its = [iterations(r) for r in runs.get((t, m), [])]
         its = [i for i in its if i]
         if not its:
             continue
@@ -168,7 +170,8 @@ def main():
             rows = [i[k] for i in its if len(i) > k]
             mean = lambda key: statistics.mean(r[key] for r in rows)
             w("| %s | %d | %.0f | %.1f | %.2f | %.1f | %.2f | %.1f | %.2f | %.0f / %.0f / %.0f | "
-              "%.2f |" % (t, k + 1, mean("demos"), mean("demo_return"), mean("demo_success"),
+              "%.2f |" % ("%s (%s)" % (t, "%d iterations" % a.iterations if m == "irpo" else
+                                       "4 iterations"), k + 1, mean("demos"), mean("demo_return"), mean("demo_success"),
                           mean("bc_return"), mean("bc_success"), mean("best_return"),
                           mean("best_success"), mean("replaced"), mean("added"), mean("rejected"),
                           mean("boosted_success")))
