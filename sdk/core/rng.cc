@@ -1,5 +1,7 @@
 #include "core/rng.h"
 
+#include <utility>
+
 #include <cmath>
 #include <cstring>
 
@@ -60,6 +62,10 @@ double Rng::normal() {
   spare_ = r * std::sin(theta);
   has_spare_ = true;
   return r * std::cos(theta);
+}
+
+void Rng::shuffle(std::vector<uint32_t>& v) {
+  for (size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[uniform_int(i)]);
 }
 
 Rng Rng::split() {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 namespace lfd {
 
@@ -20,6 +21,9 @@ class Rng {
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   // Uniform integer in [0, n), n > 0 (unbiased).
   uint64_t uniform_int(uint64_t n);
+  // Fisher-Yates shuffle of v in place, from the end: v[i - 1] swapped with
+  // v[uniform_int(i)] for i = size .. 2 (every minibatch order uses it).
+  void shuffle(std::vector<uint32_t>& v);
   // Standard normal (Box-Muller; the spare value is part of the state).
   double normal();
   // A new independent stream derived from this one (advances this one).

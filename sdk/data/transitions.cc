@@ -52,10 +52,7 @@ void gather_columns(const Eigen::MatrixXf& src, const uint32_t* idx, size_t n,
 
 void EpochSampler::shuffle(Rng& rng) {
   order_ = pool_;
-  for (size_t i = order_.size(); i > 1; --i) {
-    const size_t j = rng.uniform_int(i);
-    std::swap(order_[i - 1], order_[j]);
-  }
+  rng.shuffle(order_);
   pos_ = 0;
 }
 

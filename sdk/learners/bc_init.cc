@@ -141,7 +141,7 @@ BcInitStats bc_init_train(const BcInitOptions& o, const BcInitData& d, uint64_t 
   // when asked for, never all), drawn before the training order.
   std::vector<uint32_t> val;
   if (o.val_fraction > 0 && d.size() > 1) {
-    for (size_t i = pool.size() - 1; i > 0; --i) std::swap(pool[i], pool[rng.uniform_int(i + 1)]);
+    rng.shuffle(pool);
     const size_t nv = std::min(pool.size() - 1, std::max<size_t>(
         1, static_cast<size_t>(o.val_fraction * static_cast<double>(pool.size()))));
     val.assign(pool.end() - static_cast<std::ptrdiff_t>(nv), pool.end());

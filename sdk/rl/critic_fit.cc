@@ -106,8 +106,7 @@ CriticFitStats fit_critic(nn::Mlp& vf, const nn::Matrix& obs, const nn::RowVecto
       nn::Vector g;
       for (uint32_t e = 0; e < o.epochs; ++e) {
         std::iota(perm.begin(), perm.end(), 0u);
-        for (size_t i = perm.size() - 1; i > 0; --i)
-          std::swap(perm[i], perm[rng->uniform_int(i + 1)]);
+        rng->shuffle(perm);
         for (Eigen::Index b0 = 0; b0 < n; b0 += mb) {
           const Eigen::Index cnt = std::min(mb, n - b0);
           x.resize(obs.rows(), cnt);

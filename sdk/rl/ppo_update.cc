@@ -254,8 +254,7 @@ PpoStats PpoUpdater::update(ActorCritic& ac, const RolloutBuffer& buf, float lr,
   perm_.resize(total);
   for (uint32_t e = 0; e < opt_.epochs && !s.early_stop; ++e) {
     std::iota(perm_.begin(), perm_.end(), 0u);
-    for (size_t i = total - 1; i > 0; --i)
-      std::swap(perm_[i], perm_[rng.uniform_int(i + 1)]);
+    rng.shuffle(perm_);
     ++s.epochs_done;
     for (size_t b = 0; b < total; b += opt_.minibatch) {
       const size_t n = std::min<size_t>(opt_.minibatch, total - b);
