@@ -351,15 +351,9 @@ LFD_API lfd_status lfd_dataset_info(const lfd_dataset* ds, struct lfd_dataset_in
     r.steps = h->total_steps();
     r.num_fields = static_cast<uint32_t>(h->fields().size());
     r.open_episode = h->has_open_episode() ? 1 : 0;
-    double ret = 0, succ = 0;
-    for (const Episode& ep : h->episodes()) {
-      ret += ep.episode_return();
-      succ += ep.success() ? 1 : 0;
-    }
-    if (r.episodes) {
-      r.mean_return = ret / static_cast<double>(r.episodes);
-      r.success_rate = succ / static_cast<double>(r.episodes);
-    }
+    const LevelStats all = h->summary();
+    r.mean_return = all.mean_return;
+    r.success_rate = all.success_rate;
     write_out(out, r);
   });
 }

@@ -131,20 +131,11 @@ LFD_API lfd_status lfd_dataset_boost(lfd_dataset* ds, const lfd_policy* policy, 
     bo.by = kBy[in.by];
     bo.scope = in.scope == LFD_BOOST_SCOPE_KEY ? BoostScope::kKey : BoostScope::kGlobal;
     bo.cell = in.cell;
-    if (!(bo.cell > 0))
-      fail(LFD_E_INVALID_ARGUMENT, "options->cell is %g; expected a value > 0", bo.cell);
-    if (d->has_open_episode())
-      fail(LFD_E_STATE, "cannot boost a dataset with an open episode; end or discard it first");
-    Dataset cand(d->obs_dim(), d->action_space());
-    cand.fields() = d->fields();
-    RecordOptions ro;
-    ro.episodes = in.episodes > 0 ? in.episodes
-                                  : static_cast<uint32_t>(std::max<size_t>(1, d->episodes().size()));
-    ro.seed = in.seed;
-    ro.quality_level = 0;
-    ProgressReporter progress(cb, user, "boost", ro.episodes);
-    record(*e->env, policy ? p->policy.get() : nullptr, ro, cand, &progress);
-    const BoostStats st = boost_dataset(*d, cand, bo);
+    const uint32_t episodes =
+        in.episodes > 0 ? in.episodes : static_cast<uint32_t>(std::max<size_t>(1, d->episodes().size()));
+    ProgressReporter progress(cb, user, "boost", episodes);
+    const BoostStats st = boost_from_rollouts(*e->env, policy ? p->policy.get() : nullptr, *d, bo,
+                                              episodes, in.seed, &progress);
     lfd_boost_result o{};
     o.candidates = st.candidates;
     o.replaced = st.replaced;

@@ -112,11 +112,15 @@ std::string boost_key(const Dataset& d, const Episode& ep, double cell) {
   return key;
 }
 
-BoostStats boost_dataset(Dataset& d, const Dataset& candidates, const BoostOptions& o) {
+void check_boost(const Dataset& d, const BoostOptions& o) {
   if (!(o.cell > 0) || !std::isfinite(o.cell))
     fail(LFD_E_INVALID_ARGUMENT, "boosting key cell is %g; expected a finite value > 0", o.cell);
   if (d.has_open_episode())
     fail(LFD_E_STATE, "cannot boost a dataset with an open episode; end or discard it first");
+}
+
+BoostStats boost_dataset(Dataset& d, const Dataset& candidates, const BoostOptions& o) {
+  check_boost(d, o);
   if (candidates.obs_dim() != d.obs_dim() ||
       !candidates.action_space().compatible(d.action_space()))
     fail(LFD_E_DIMENSION, "cannot boost a dataset of obs %u, actions %s with episodes of obs %u, "

@@ -58,6 +58,11 @@ double episode_smoothness(const Episode& ep, uint32_t act_dim);
 // The quantized key of ep's start (see the header comment), as text.
 std::string boost_key(const Dataset& d, const Episode& ep, double cell);
 
+// LFD_E_INVALID_ARGUMENT for cell <= 0, LFD_E_STATE when d has an open
+// episode (what boost_dataset checks first, for callers that check before
+// they record candidates).
+void check_boost(const Dataset& d, const BoostOptions& o);
+
 // Boosts `d` with every episode of `candidates` in order (a replaced or
 // added episode can itself be replaced by a later candidate). A replacing
 // episode takes the replaced one's quality level; an added one gets level 0.

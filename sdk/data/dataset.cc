@@ -252,33 +252,48 @@ std::vector<int32_t> Dataset::levels() const {
   return out;
 }
 
+namespace {
+
+// Statistics of the episodes eps (in order), labelled `level`.
+LevelStats stats_of(const std::vector<const Episode*>& eps, int32_t level) {
+  LevelStats s;
+  s.level = level;
+  s.episodes = eps.size();
+  if (eps.empty()) return s;
+  double sum = 0, successes = 0;
+  for (const Episode* ep : eps) {
+    s.steps += ep->rew.size();
+    sum += ep->episode_return();
+    if (ep->success()) successes += 1;
+  }
+  const double n = static_cast<double>(s.episodes);
+  s.mean_return = sum / n;
+  double var = 0;
+  for (const Episode* ep : eps) {
+    const double d = ep->episode_return() - s.mean_return;
+    var += d * d;
+  }
+  s.std_return = std::sqrt(var / n);  // population std
+  s.success_rate = successes / n;
+  s.mean_length = static_cast<double>(s.steps) / n;
+  return s;
+}
+
+}  // namespace
+
 std::vector<LevelStats> Dataset::level_stats() const {
   std::map<int32_t, std::vector<const Episode*>> by_level;
   for (const auto& ep : episodes_) by_level[ep.quality_level].push_back(&ep);
   std::vector<LevelStats> out;
-  for (const auto& kv : by_level) {
-    LevelStats s;
-    s.level = kv.first;
-    s.episodes = kv.second.size();
-    double sum = 0, successes = 0;
-    for (const Episode* ep : kv.second) {
-      s.steps += ep->rew.size();
-      sum += ep->episode_return();
-      if (ep->success()) successes += 1;
-    }
-    const double n = static_cast<double>(s.episodes);
-    s.mean_return = sum / n;
-    double var = 0;
-    for (const Episode* ep : kv.second) {
-      const double d = ep->episode_return() - s.mean_return;
-      var += d * d;
-    }
-    s.std_return = std::sqrt(var / n);  // population std
-    s.success_rate = successes / n;
-    s.mean_length = static_cast<double>(s.steps) / n;
-    out.push_back(s);
-  }
+  for (const auto& kv : by_level) out.push_back(stats_of(kv.second, kv.first));
   return out;
+}
+
+LevelStats Dataset::summary() const {
+  std::vector<const Episode*> all;
+  all.reserve(episodes_.size());
+  for (const auto& ep : episodes_) all.push_back(&ep);
+  return stats_of(all, -1);
 }
 
 void Dataset::validate() const {

@@ -86,6 +86,8 @@ class Dataset {
 
   // Per-level statistics, levels ascending (-1 first).
   std::vector<LevelStats> level_stats() const;
+  // The same over every episode (level -1; all zero without episodes).
+  LevelStats summary() const;
   // Sorted distinct levels.
   std::vector<int32_t> levels() const;
 

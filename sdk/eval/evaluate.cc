@@ -217,4 +217,18 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
   }
 }
 
+BoostStats boost_from_rollouts(Env& env, const Policy* policy, Dataset& d, const BoostOptions& o,
+                               uint32_t episodes, uint64_t seed, ProgressReporter* progress) {
+  check_boost(d, o);
+  Dataset cand(d.obs_dim(), d.action_space());
+  cand.fields() = d.fields();
+  RecordOptions ro;
+  ro.episodes = episodes > 0 ? episodes
+                             : static_cast<uint32_t>(std::max<size_t>(1, d.episodes().size()));
+  ro.seed = seed;
+  ro.quality_level = 0;
+  record(env, policy, ro, cand, progress);
+  return boost_dataset(d, cand, o);
+}
+
 }  // namespace lfd

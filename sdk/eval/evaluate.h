@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "core/progress.h"
+#include "data/boost.h"
 #include "data/dataset.h"
 #include "env/env.h"
 #include "policy/policy.h"
@@ -49,6 +50,14 @@ struct RecordOptions {
 // scripted expert needs no policy.
 void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& ds,
             ProgressReporter* progress = nullptr);
+
+// IRPO's boosting by rollouts (data/boost.h): `episodes` deterministic
+// episodes of `policy` (nullptr: the env's expert; 0 episodes: as many as d
+// holds), episode i reset with seed + i, then boost_dataset(d, them, o).
+// Checks o and d before rolling out; d is unchanged when anything fails.
+BoostStats boost_from_rollouts(Env& env, const Policy* policy, Dataset& d, const BoostOptions& o,
+                               uint32_t episodes, uint64_t seed,
+                               ProgressReporter* progress = nullptr);
 
 }  // namespace lfd
 

@@ -175,18 +175,12 @@ TrainReport IrpoLearner::clone(ProgressReporter& progress) {
   std::vector<Dataset> d = {merged(demos_)};
   FreshModel m = build_model(d, set_.bc_init, set_.seed ^ (kCloneSalt * (k_ + 1)));
   IrpoIterationRow row;
-  const Dataset& data = d.front();
-  row.demos = static_cast<double>(data.episodes().size());
-  row.demo_steps = static_cast<double>(data.total_steps());
-  double ret = 0, succ = 0;
-  for (const Episode& ep : data.episodes()) {
-    ret += ep.episode_return();
-    succ += ep.success() ? 1 : 0;
-  }
-  const double n = std::max<double>(1, row.demos);
-  row.demo_length = row.demo_steps / n;
-  row.demo_return = ret / n;
-  row.demo_success = succ / n;
+  const LevelStats data = d.front().summary();
+  row.demos = static_cast<double>(data.episodes);
+  row.demo_steps = static_cast<double>(data.steps);
+  row.demo_length = data.mean_length;
+  row.demo_return = data.mean_return;
+  row.demo_success = data.success_rate;
   evaluate_model(m.ac, m.collector.obs_stats(), &row.bc_return, &row.bc_success);
 
   adopt_model(std::move(m));
@@ -194,10 +188,7 @@ TrainReport IrpoLearner::clone(ProgressReporter& progress) {
   ref_ = ac_;
   kl_ = kl_template_;
   if (kl_.mode() == rl::KlSchedule::Mode::kEma) kl_.update_ema(ac_);  // starts at pi_BC
-  updater_ = rl::PpoUpdater(ppo_, ac_.num_params());
-  rl::PpoOptions frozen = ppo_;
-  frozen.actor_frozen = true;
-  warm_ = rl::PpoUpdater(frozen, ac_.num_params());
+  make_updaters();
   history_.push_back(row);
   // pi_BC is the first candidate for the best policy of this iteration (and
   // of the run, when no later one beats it).
@@ -206,7 +197,6 @@ TrainReport IrpoLearner::clone(ProgressReporter& progress) {
     history_.back().best_return = best_return_;
     history_.back().best_success = best_success_;
   }
-  iteration_start_steps_ = steps_;
   phase_steps_ = phase_updates_ = 0;
   phase_ = warmup_budget(k_) > 0 ? Phase::kWarmup
            : iteration_budget(k_) > 0 ? Phase::kRl
@@ -272,7 +262,7 @@ TrainReport IrpoLearner::rollout_phase(ProgressReporter& progress) {
   summarize_episodes(eps, &last_return_, &row);
   row.values = {static_cast<double>(k_ + 1), warm ? 1.0 : 2.0, last_stats_.policy_loss,
                 last_stats_.value_loss, last_stats_.entropy, last_stats_.approx_kl,
-                last_stats_.kl_ref, pen.coef, warm ? lr_ : lr};
+                last_stats_.kl_ref, pen.coef, lr};
   if (over) {
     phase_steps_ = phase_updates_ = 0;
     phase_ = warm && iteration_budget(k_) > warmup_budget(k_) ? Phase::kRl : Phase::kBoost;
@@ -288,25 +278,17 @@ TrainReport IrpoLearner::boost(ProgressReporter& progress) {
     row.replaced = row.added = row.rejected = 0;
   } else {
     const Policy pol(best_.snapshot("irpo", set_.collector.normalize_obs ? &best_norm_ : nullptr));
-    Dataset cand(d.obs_dim(), d.action_space());
-    cand.fields() = d.fields();
-    RecordOptions ro;
-    ro.episodes = boost_episodes_ > 0 ? boost_episodes_
-                                      : static_cast<uint32_t>(std::max<size_t>(1, d.episodes().size()));
-    ro.seed = (set_.seed ^ kBoostSalt) + static_cast<uint64_t>(k_) * 1000003ull;
-    ro.quality_level = 0;
-    record(*env_, &pol, ro, cand, nullptr);
-    const BoostStats st = boost_dataset(d, cand, boost_);
+    const BoostStats st =
+        boost_from_rollouts(*env_, &pol, d, boost_, boost_episodes_,
+                            (set_.seed ^ kBoostSalt) + static_cast<uint64_t>(k_) * 1000003ull);
     row.replaced = static_cast<double>(st.replaced);
     row.added = static_cast<double>(st.added);
     row.rejected = static_cast<double>(st.rejected);
   }
-  row.boosted_demos = static_cast<double>(d.episodes().size());
-  double succ = 0;
-  for (const Episode& ep : d.episodes()) succ += ep.success() ? 1 : 0;
-  const double n = std::max<double>(1, row.boosted_demos);
-  row.boosted_length = static_cast<double>(d.total_steps()) / n;
-  row.boosted_success = succ / n;
+  const LevelStats boosted = d.summary();
+  row.boosted_demos = static_cast<double>(boosted.episodes);
+  row.boosted_length = boosted.mean_length;
+  row.boosted_success = boosted.success_rate;
   demos_ = {std::move(d)};
   ++k_;
   phase_ = k_ >= iterations_ ? Phase::kDone : Phase::kClone;
@@ -341,13 +323,15 @@ PolicySnapshot IrpoLearner::export_policy() const {
   return s;
 }
 
+void IrpoLearner::make_updaters() {
+  updater_ = rl::PpoUpdater(ppo_, ac_.num_params());
+  rl::PpoOptions frozen = ppo_;
+  frozen.actor_frozen = true;
+  warm_ = rl::PpoUpdater(frozen, ac_.num_params());
+}
+
 void IrpoLearner::describe_optimizer(StateArchive& ar, uint64_t t) {
-  if (ar.loading()) {
-    updater_ = rl::PpoUpdater(ppo_, ac_.num_params());
-    rl::PpoOptions frozen = ppo_;
-    frozen.actor_frozen = true;
-    warm_ = rl::PpoUpdater(frozen, ac_.num_params());
-  }
+  if (ar.loading()) make_updaters();
   ar.adam("adam", updater_.adam(), t);
   ar.adam("warmup_adam", warm_.adam());
 }
@@ -357,7 +341,7 @@ void IrpoLearner::describe_state(StateArchive& ar) {
   if (!prepared_) return;  // the base described the demonstrations still to clone
   ar.datasets(demos_);     // D_{k-1}: the boosted demonstrations
   uint32_t phase = static_cast<uint32_t>(phase_);
-  ar.pack("irpo.counters", phase, k_, phase_steps_, phase_updates_, iteration_start_steps_);
+  ar.pack("irpo.counters", phase, k_, phase_steps_, phase_updates_);
   if (ar.loading()) {
     if (phase > static_cast<uint32_t>(Phase::kDone) || k_ > iterations_ ||
         (phase == static_cast<uint32_t>(Phase::kDone)) != (k_ == iterations_))

@@ -92,6 +92,8 @@ class IrpoLearner : public ActorCriticLearner {
   bool beats_best(double ret, double success) const;
   void keep_as_best(double ret, double success);
   TrainReport phase_report(ProgressReporter& progress, double loss);
+  // Fresh Adam for the RL phase and for the frozen-actor warm-up.
+  void make_updaters();
 
   // Config.
   rl::PpoOptions ppo_;
@@ -109,7 +111,7 @@ class IrpoLearner : public ActorCriticLearner {
   // State.
   Phase phase_ = Phase::kClone;
   uint32_t k_ = 0;
-  uint64_t phase_steps_ = 0, phase_updates_ = 0, iteration_start_steps_ = 0;
+  uint64_t phase_steps_ = 0, phase_updates_ = 0;
   rl::ActorCritic ref_, best_;
   RunningNormalizer best_norm_;
   bool has_best_ = false;
