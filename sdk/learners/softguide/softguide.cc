@@ -112,7 +112,7 @@ uint32_t SoftguideLearner::recover(const rl::PolicyRef& p, rl::DemoDiscrepancy& 
     if (!std::isfinite(v))
       fail(LFD_E_NUMERIC, "%s: the discrepancy became %g in the recovery step", kOwner, v);
     if (v < d) return k;
-    nn::Vector gn = g.head(n_net);
+    auto gn = g.head(n_net);  // b without its log-std part (zero: D sees the mean only)
     adam.step(p.net->params(), gn);
   }
   return recovery_steps_;
@@ -197,23 +197,10 @@ void SoftguideLearner::ensure_discriminator() {
 // (s, a) pairs (label 1) from the demonstrations' (label 0) with balanced
 // minibatches, then every reward becomes r - lambda log D(s, a) (D the
 // probability of "the policy's"; -log D = softplus(-logit)) and the
-// advantages are recomputed. A failure leaves the discriminator as it was
-// (the caller restores the rest).
+// advantages are recomputed.
 void SoftguideLearner::shape_rollout() {
   if (mode_ != Mode::kPofd) return;
   ensure_discriminator();
-  const nn::Mlp net_before = pofd_net_;
-  const nn::Adam adam_before = pofd_adam_;
-  try {
-    shape_with_discriminator();
-  } catch (...) {
-    pofd_net_ = net_before;
-    pofd_adam_ = adam_before;
-    throw;
-  }
-}
-
-void SoftguideLearner::shape_with_discriminator() {
   const BcInitData d = demo_data();
   const uint32_t od = shape_.obs_dim, ad = shape_.act_space.dim;
   const Eigen::Index n = static_cast<Eigen::Index>(buf_.size()), ne = d.obs.cols();
@@ -259,7 +246,18 @@ void SoftguideLearner::shape_with_discriminator() {
   }
   buf_.compute_advantages(set_.gamma, set_.lambda);
   guide_.disc_loss = loss;
-  guide_.shaping = n > 0 ? sum / static_cast<double>(n) : NAN;
+  guide_.shaping = sum / static_cast<double>(n);
+}
+
+// A failed iteration leaves the first discrepancy, the statistics and POfD's
+// discriminator as they were (its training happens inside the iteration).
+std::function<void()> SoftguideLearner::own_state_restorer() {
+  return [this, d_first = d_first_, guide = guide_, net = pofd_net_, adam = pofd_adam_] {
+    d_first_ = d_first;
+    guide_ = guide;
+    pofd_net_ = net;
+    pofd_adam_ = adam;
+  };
 }
 
 std::vector<double> SoftguideLearner::extra_curve_values() const {

@@ -58,9 +58,9 @@ class SoftguideLearner : public TrpoLearner {
  private:
   rl::TrpoStepStats policy_step(const rl::PolicyRef& p, const rl::SurrogateBatch& batch) override;
   void shape_rollout() override;
+  std::function<void()> own_state_restorer() override;
   // POfD's discriminator (built once the shapes are known).
   void ensure_discriminator();
-  void shape_with_discriminator();
   std::vector<double> extra_curve_values() const override;
   // The demonstrations as the policy now sees them (the collector's
   // observation statistics; actions clipped into the bounds). LFD_E_STATE

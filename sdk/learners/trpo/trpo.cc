@@ -67,10 +67,7 @@ rl::PolicyRef TrpoLearner::policy_ref() {
   p.head.categorical = ac_.discrete();
   if (!ac_.discrete()) {
     p.log_std = &ac_.log_std();
-    // The clamp ActorCritic::sample uses.
-    p.head.gaussian.act_dim = shape_.act_space.dim;
-    p.head.gaussian.log_std_min = rl::ActorCritic::kLogStdMin;
-    p.head.gaussian.log_std_max = rl::ActorCritic::kLogStdMax;
+    p.head.gaussian = ac_.gaussian_spec();  // the head ActorCritic::sample uses
   }
   return p;
 }
@@ -84,6 +81,7 @@ TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progres
   const Rng rng_before = rng_;
   const rl::ActorCritic ac_before = ac_;
   const nn::Adam adam_before = critic_adam_;
+  const std::function<void()> restore_own = own_state_restorer();
   rl::RolloutEpisodes eps;
   TrpoIterationStats stats;
   try {
@@ -123,6 +121,7 @@ TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progres
     rng_ = rng_before;
     ac_ = ac_before;
     critic_adam_ = adam_before;
+    if (restore_own) restore_own();
     curve_.pause_clock();
     throw;
   }

@@ -9,6 +9,7 @@
 #ifndef LFD_SDK_LEARNERS_TRPO_TRPO_H_
 #define LFD_SDK_LEARNERS_TRPO_TRPO_H_
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,6 +59,11 @@ class TrpoLearner : public ActorCriticLearner {
   // After the rollout and its advantages, before the step: a learner that
   // reshapes the rewards (POfD) changes buf_ and recomputes the advantages.
   virtual void shape_rollout() {}
+  // Called before each iteration: what puts back the learner's own state
+  // that shape_rollout and policy_step change, should the iteration fail
+  // (iterate restores the model, collector, RNG and critic optimizer itself).
+  // Empty: nothing of its own.
+  virtual std::function<void()> own_state_restorer() { return {}; }
   // The values of the extra curve columns for the iteration just done.
   virtual std::vector<double> extra_curve_values() const { return {}; }
   rl::PolicyRef policy_ref();
