@@ -36,16 +36,17 @@ endforeach()
 if(LFD_BUILD_TESTS AND TARGET lfd_mujoco)
   set(smoke ${CMAKE_BINARY_DIR}/bench_smoke)
   set(drivers
-    "irpo|STEPS=4096 TASKS_MAIN=reach SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=main"
-    "sprinql|STEPS=200 REWARD_STEPS=50 TASKS_N3=reach SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=n3"
-    "softguide|STEPS=4096 STEPS_CAR=4096 TASKS_MAIN=car SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=main")
+    "irpo|run_irpo_bench.sh|STEPS=4096 TASKS_MAIN=reach SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=main"
+    "sprinql|run_sprinql_bench.sh|STEPS=200 REWARD_STEPS=50 TASKS_N3=reach SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=n3"
+    "softguide|run_softguide_bench.sh|STEPS=4096 STEPS_CAR=4096 TASKS_MAIN=car SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=main")
   foreach(entry ${drivers})
     string(REPLACE "|" ";" parts "${entry}")
     list(GET parts 0 name)
-    list(GET parts 1 vars)
+    list(GET parts 1 script)
+    list(GET parts 2 vars)
     set(dir ${smoke}/${name})
     add_test(NAME bench_smoke.${name}
-      COMMAND sh -c "rm -rf '${dir}' && env SKIP_BUILD=1 JOBS=2 ${vars} RAW='${dir}/raw' OUT='${dir}/table.md' WORK='${dir}/work' '${CMAKE_SOURCE_DIR}/bench/run_${name}_bench.sh' '${CMAKE_BINARY_DIR}' && test -s '${dir}/table.md'")
+      COMMAND sh -c "rm -rf '${dir}' && env SKIP_BUILD=1 JOBS=2 ${vars} RAW='${dir}/raw' OUT='${dir}/table.md' WORK='${dir}/work' '${CMAKE_SOURCE_DIR}/bench/${script}' '${CMAKE_BINARY_DIR}' && test -s '${dir}/table.md'")
     set_tests_properties(bench_smoke.${name} PROPERTIES LABELS bench TIMEOUT 600)
   endforeach()
 endif()
