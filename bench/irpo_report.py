@@ -9,12 +9,11 @@ comes from the JSON and CSV files in RAW_DIR; the prose only says what the
 tables show.
 """
 import argparse
-import csv
 import json
 import os
 import statistics
 
-from table_util import fmt, load_runs as load, stats
+from table_util import eval_curves, fmt, load_runs as load, mean_eval_at, stats
 
 MAIN = [("bc", "BC"), ("vpt", "VPT (fixed KL)"), ("tgrl", "TGRL-style (annealed KL)"),
         ("proto", "PROTO-style (EMA KL)"), ("irpo", "**IRPO**")]
@@ -47,13 +46,6 @@ def iterations(r):
             d[k] = float(v)
         rows.append(d)
     return rows
-
-
-def curve(path):
-    if not os.path.exists(path):
-        return []
-    with open(path) as f:
-        return [row for row in csv.DictReader(f)]
 
 
 def main():
@@ -184,26 +176,16 @@ def main():
       "seeds:")
     w("")
     for t in tasks:
-        cols = []
-        for m in ["vpt", "tgrl", "proto", "irpo"]:
-            per = []
-            for r in runs.get((t, m), []):
-                rows = [row for row in curve(os.path.join(a.raw, t, "%s_s%d.csv" % (m, r["seed"])))
-                        if row.get("eval_return")]
-                per.append(rows)
-            cols.append((m, per))
+        cols = [(m, eval_curves(a.raw, t, m, runs.get((t, m), [])))
+                for m in ["vpt", "tgrl", "proto", "irpo"]]
         marks = [a.steps * (k + 1) // a.iterations for k in range(a.iterations)]
         w("| %s: env steps | " % t + " | ".join(m for m, _ in cols) + " |")
         w("|---|" + "---|" * len(cols))
         for s in marks:
             cells = []
             for m, per in cols:
-                vals = []
-                for rows in per:
-                    before = [row for row in rows if int(row["steps"]) <= s]
-                    if before:
-                        vals.append(float(before[-1]["eval_return"]))
-                cells.append("%.1f" % statistics.mean(vals) if vals else "—")
+                v = mean_eval_at(per, s)
+                cells.append("%.1f" % v if v is not None else "—")
             w("| %d | " % s + " | ".join(cells) + " |")
         w("")
     # Indicator ablation.

@@ -9,12 +9,11 @@ Every figure comes from the JSON and CSV files in RAW_DIR; the prose only
 says what the tables show.
 """
 import argparse
-import csv
 import json
 import os
 import statistics
 
-from table_util import fmt, load_runs as load, stats
+from table_util import eval_curves, fmt, load_runs as load, mean_eval_at, stats
 
 MAIN = [("ppo", "PPO (sparse reward alone)"), ("mmd_il", "MMD-IL (imitation, no reward)"),
         ("pretrain", "Pre-train (BC, then PPO)"), ("pofd", "POfD (discriminator shaping)"),
@@ -135,16 +134,8 @@ def main():
         for s in marks:
             cells = []
             for m, _ in MAIN:
-                vals = []
-                for r in runs.get((t, m), []):
-                    path = os.path.join(a.raw, t, "%s_s%d.csv" % (m, r["seed"]))
-                    if not os.path.exists(path):
-                        continue
-                    rows = [row for row in csv.DictReader(open(path))
-                            if row.get("eval_return") and int(row["steps"]) <= s]
-                    if rows:
-                        vals.append(float(rows[-1]["eval_return"]))
-                cells.append("%.1f" % statistics.mean(vals) if vals else "—")
+                v = mean_eval_at(eval_curves(a.raw, t, m, runs.get((t, m), [])), s)
+                cells.append("%.1f" % v if v is not None else "—")
             w("| %d | " % s + " | ".join(cells) + " |")
         w("")
     abl = [(t, n) for t, n in tasks if any((t, m) in runs for m, _ in ABLATIONS[1:])]
