@@ -1,9 +1,5 @@
 #include "env/adapter_loader.h"
 
-#include <dirent.h>
-#include <unistd.h>
-#include <dlfcn.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <map>
@@ -11,6 +7,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/plugin.h"
 #include "core/text.h"
 #include "env/callback_env.h"
 
@@ -24,78 +21,29 @@ std::map<std::string, LoadedAdapter>& loaded() {
   return *m;
 }
 
-// The directory of the object this code was linked into (liblfd.so for a
-// host; the test executable for unit tests).
-std::string own_dir() {
-  Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&adapter_search_dirs), &info) == 0 ||
-      info.dli_fname == nullptr)
-    return std::string();
-  std::string path = info.dli_fname;
-  const size_t slash = path.rfind('/');
-  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
-}
-
-std::string join(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
-  return s;
-}
-
 LoadedAdapter open_adapter(const std::string& prefix) {
-  const std::vector<std::string> dirs = adapter_search_dirs();
-  const std::string base = "liblfd_" + prefix + ".so";
-  std::vector<std::string> refusals;
-  for (const std::string& dir : dirs) {
-    for (const std::string& file : {base + ".1", base}) {
-      const std::string path = dir + "/" + file;
-      if (access(path.c_str(), F_OK) != 0) continue;
-      dlerror();
-      void* lib = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (lib == nullptr) {
-        const char* why = dlerror();
-        refusals.push_back(path + ": " + (why ? why : "dlopen failed"));
-        continue;
-      }
-      auto entry =
-          reinterpret_cast<lfd_adapter_entry_fn>(dlsym(lib, LFD_ADAPTER_ENTRY_SYMBOL));
-      if (entry == nullptr)
-        fail(LFD_E_UNSUPPORTED, "%s is not an lfd adapter: it has no symbol %s", path.c_str(),
-             LFD_ADAPTER_ENTRY_SYMBOL);
-      const lfd_adapter_table* t = entry(LFD_ABI_VERSION);
-      if (t == nullptr || t->struct_size < sizeof(lfd_adapter_table) ||
-          t->abi_version != LFD_ADAPTER_ABI_VERSION || t->create == nullptr ||
-          t->describe == nullptr || t->prefix == nullptr || prefix != t->prefix)
-        fail(LFD_E_UNSUPPORTED,
-             "%s does not serve this liblfd (ABI %d, adapter table version %d, prefix '%s')",
-             path.c_str(), LFD_ABI_VERSION, LFD_ADAPTER_ABI_VERSION, prefix.c_str());
-      // The library stays loaded: envs it made may live as long as the host.
-      LoadedAdapter a;
-      a.prefix = prefix;
-      a.path = path;
-      a.table = t;
-      a.tasks = split_nonempty(t->tasks ? t->tasks : "", ',');
-      return a;
-    }
-  }
-  if (!refusals.empty())
-    fail(LFD_E_UNSUPPORTED, "the adapter library for '%s:' could not be loaded: %s",
-         prefix.c_str(), join(refusals, "; ").c_str());
-  fail(LFD_E_UNSUPPORTED,
-       "env prefix '%s:' needs the adapter library %s, which was not found in %s (set "
-       "LFD_ADAPTER_PATH to the directory that holds it)",
-       prefix.c_str(), base.c_str(), dirs.empty() ? "(no directory)" : join(dirs, ", ").c_str());
+  LoadedPlugin lib =
+      load_plugin(prefix, LFD_ADAPTER_ENTRY_SYMBOL, "adapter", "env prefix '" + prefix + ":'");
+  auto entry = reinterpret_cast<lfd_adapter_entry_fn>(lib.entry);
+  const lfd_adapter_table* t = entry(LFD_ABI_VERSION);
+  if (t == nullptr || t->struct_size < sizeof(lfd_adapter_table) ||
+      t->abi_version != LFD_ADAPTER_ABI_VERSION || t->create == nullptr ||
+      t->describe == nullptr || t->prefix == nullptr || prefix != t->prefix)
+    fail(LFD_E_UNSUPPORTED,
+         "%s does not serve this liblfd (ABI %d, adapter table version %d, prefix '%s')",
+         lib.path.c_str(), LFD_ABI_VERSION, LFD_ADAPTER_ABI_VERSION, prefix.c_str());
+  // The library stays loaded: envs it made may live as long as the host.
+  LoadedAdapter a;
+  a.prefix = prefix;
+  a.path = lib.path;
+  a.table = t;
+  a.tasks = split_nonempty(t->tasks ? t->tasks : "", ',');
+  return a;
 }
 
 }  // namespace
 
-std::vector<std::string> adapter_search_dirs() {
-  std::vector<std::string> dirs = split_nonempty(std::getenv("LFD_ADAPTER_PATH") ? std::getenv("LFD_ADAPTER_PATH") : "", ':');
-  const std::string own = own_dir();
-  if (!own.empty() && std::find(dirs.begin(), dirs.end(), own) == dirs.end())
-    dirs.push_back(own);
-  return dirs;
-}
+std::vector<std::string> adapter_search_dirs() { return plugin_search_dirs(); }
 
 const LoadedAdapter& load_adapter(const std::string& prefix) {
   std::lock_guard<std::mutex> lock(g_mutex);
@@ -106,26 +54,12 @@ const LoadedAdapter& load_adapter(const std::string& prefix) {
 }
 
 std::vector<std::string> installed_adapter_prefixes() {
-  std::set<std::string> found;
-  for (const std::string& dir : adapter_search_dirs()) {
-    DIR* d = opendir(dir.c_str());
-    if (d == nullptr) continue;
-    while (const dirent* e = readdir(d)) {
-      const std::string n = e->d_name;
-      const std::string head = "liblfd_";
-      size_t end = n.find(".so");
-      if (n.compare(0, head.size(), head) != 0 || end == std::string::npos) continue;
-      if (n.substr(end) != ".so" && n.substr(end) != ".so.1") continue;
-      const std::string prefix = n.substr(head.size(), end - head.size());
-      bool plain = !prefix.empty();
-      for (char c : prefix)
-        if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-'))
-          plain = false;
-      if (plain) found.insert(prefix);
-    }
-    closedir(d);
-  }
-  return std::vector<std::string>(found.begin(), found.end());
+  // liblfd_interop (dataset formats) and liblfd_runtime are not adapters.
+  std::vector<std::string> names = installed_plugin_names();
+  names.erase(std::remove_if(names.begin(), names.end(),
+                             [](const std::string& n) { return n == "interop" || n == "runtime"; }),
+              names.end());
+  return names;
 }
 
 std::unique_ptr<Env> make_adapter_env(const std::string& prefix, const std::string& name,

@@ -76,7 +76,7 @@ TEST_F(AdapterLoaderTest, AdapterErrorsKeepTheirStatusAndWords) {
 TEST_F(AdapterLoaderTest, RefusesLibrariesThatAreNotAdaptersForThisLibrary) {
   lfd_env* env = nullptr;
   EXPECT_LFD_ERR(lfd_env_create("noentry:counter", nullptr, &env), LFD_E_UNSUPPORTED,
-                 "is not an lfd adapter: it has no symbol lfd_adapter_entry");
+                 "is not an lfd adapter library: it has no symbol lfd_adapter_entry");
   EXPECT_LFD_ERR(lfd_env_create("wrongabi:counter", nullptr, &env), LFD_E_UNSUPPORTED,
                  "does not serve this liblfd");
   EXPECT_LFD_ERR(lfd_env_create("absent:counter", nullptr, &env), LFD_E_UNSUPPORTED,
