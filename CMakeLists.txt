@@ -167,6 +167,8 @@ target_compile_definitions(lfd_cli PRIVATE
 if(LFD_BUILD_ADAPTERS AND EXISTS ${CMAKE_SOURCE_DIR}/adapters/CMakeLists.txt)
   add_subdirectory(adapters)
 endif()
+# Dataset formats (liblfd_interop): also in the fuzz build, which fuzzes them.
+add_subdirectory(interop)
 add_subdirectory(samples)
 if(LFD_BUILD_TESTS)
   enable_testing()

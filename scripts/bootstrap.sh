@@ -27,6 +27,8 @@ packages=(
   cmake g++ make pkg-config binutils
   # libraries the SDK and its tools build against
   libeigen3-dev libflatbuffers-dev flatbuffers-compiler libcli11-dev nlohmann-json3-dev
+  # dataset import/export (liblfd_interop)
+  libhdf5-dev zlib1g-dev
   # simulator adapters
   # (libqhull-dev: Debian's mujoco CMake target names /usr/include/libqhull_r)
   libmujoco-dev libqhull-dev libbullet-dev
@@ -38,6 +40,8 @@ packages=(
   clang-14 libclang-rt-14-dev llvm-14
   # Python binding tests (Debian's /usr/bin/python3)
   python3 python3-numpy
+  # interop tests write files in each project's layout with h5py
+  python3-h5py
 )
 if [[ $bench == 1 ]]; then
   # Benchmarks compare against PyTorch given a fast BLAS; tests and CI never need these.

@@ -1204,6 +1204,76 @@ LFD_API lfd_status lfd_dataset_set_env_spec(lfd_dataset* ds, const char* spec);
 LFD_API lfd_status lfd_dataset_env_spec(const lfd_dataset* ds, char* buf, size_t capacity,
                                         size_t* length_out);
 
+/** Appends one whole episode of `steps` transitions in one call, with the
+ *  checks of lfd_dataset_add_step and lfd_dataset_end_episode. `obs` holds
+ *  steps rows of obs_dim values (row t seen before action t) and, when
+ *  `final_obs` is NULL, one more row: the final observation (the layout
+ *  Minari and lfd_dataset_episode_data use). `act` holds steps rows of
+ *  act_dim values (discrete: one integer index per row), `rewards` steps
+ *  values (NULL: all zero). The dataset is unchanged unless every value
+ *  passed. The read-out counterpart is lfd_dataset_episode_at (sizes) then
+ *  lfd_dataset_episode_data. Experimental until the next ABI version.
+ *  Errors: LFD_E_INVALID_HANDLE, LFD_E_STATE (an episode is open),
+ *  LFD_E_INVALID_ARGUMENT (steps 0, NULL obs or act, level outside
+ *  -1..1000, unknown end flag bits, a discrete index out of range),
+ *  LFD_E_NUMERIC (NaN/Inf, naming the row). */
+LFD_API lfd_status lfd_dataset_add_episode(lfd_dataset* ds, int32_t quality_level,
+                                           uint32_t steps, const float* obs, const float* act,
+                                           const float* rewards, const float* final_obs,
+                                           uint32_t end_flags);
+
+/* Dataset file formats of other ecosystems (docs/interop.md has each
+ * format's mapping). Import and export live in liblfd_interop.so, loaded
+ * on first use from the directories adapters are found in, so a host that
+ * never imports needs no libhdf5. */
+#define LFD_FORMAT_AUTO 0      /* import: from the path (directory = Minari, .npz, .csv, HDF5 keys) */
+#define LFD_FORMAT_MINARI 1    /* a Minari dataset directory (data/main_data.hdf5) */
+#define LFD_FORMAT_D4RL 2      /* flat HDF5: observations, actions, rewards, terminals, timeouts */
+#define LFD_FORMAT_ROBOMIMIC 3 /* HDF5 data/demo_N groups with obs/<key>; import only */
+#define LFD_FORMAT_NPZ 4       /* numpy .npz with D4RL's key names */
+#define LFD_FORMAT_CSV 5       /* one row per step (docs/interop.md "CSV") */
+
+/** Options of lfd_dataset_import. */
+typedef struct lfd_import_options {
+  uint32_t struct_size;         /* sizeof(lfd_import_options) */
+  uint32_t format;              /* LFD_FORMAT_*; AUTO decides per file */
+  const char* levels_from_mask; /* robomimic: "better,okay,worse" gives the demos of mask i
+                                   level i (demos in none are left out); NULL or "" = every
+                                   demo at `level` */
+  const char* obs_keys;         /* robomimic and Minari dict observations: the keys joined, in
+                                   this order ("a,b"); NULL or "" = every key, sorted by name */
+  int32_t level;                /* quality level of episodes the file does not rank (0..1000,
+                                   -1 unknown); with several files file i gives level i */
+  uint32_t reserved;            /* 0 */
+} lfd_import_options;
+#define LFD_IMPORT_OPTIONS_INIT {sizeof(lfd_import_options), LFD_FORMAT_AUTO, NULL, NULL, 0, 0}
+
+/** Reads demonstrations in another format into a new dataset. With several
+ *  paths (n_paths > 1) they form one ranked dataset: the episodes of the
+ *  i-th file get quality level i (the way ranked-dataset papers keep one
+ *  file per level); they must share their spaces. Every value is checked as
+ *  lfd_dataset_add_episode does; nothing is returned unless every file was
+ *  read whole. Experimental until the next ABI version.
+ *  Errors: LFD_E_INVALID_ARGUMENT (NULL arguments, an unknown format),
+ *  LFD_E_IO (a path cannot be read), LFD_E_FORMAT (a malformed file, a missing
+ *  or ragged key: the message names the file and the key), LFD_E_NUMERIC
+ *  (NaN/Inf), LFD_E_DIMENSION (files that disagree), LFD_E_UNSUPPORTED
+ *  (liblfd_interop.so not found, or a format it cannot read). */
+LFD_API lfd_status lfd_dataset_import(const char* const* paths, uint32_t n_paths,
+                                      const lfd_import_options* options, lfd_dataset** out);
+
+/** Writes the dataset's complete episodes in `format` (not AUTO, not
+ *  ROBOMIMIC) at `path`: a file, or for Minari a new directory. Everything
+ *  the dataset holds (levels, end flags, fields, bounds, env spec,
+ *  metadata) is kept, in the format's own keys where it has them and in an
+ *  "lfd" JSON record otherwise, so lfd_dataset_import gives back the same
+ *  dataset bit for bit. Atomic: a temporary beside `path`, then a rename;
+ *  an existing non-empty Minari directory is refused. Experimental.
+ *  Errors: LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT, LFD_E_IO,
+ *  LFD_E_UNSUPPORTED (as lfd_dataset_import, or a discrete dataset in a
+ *  format that has no place for it). */
+LFD_API lfd_status lfd_dataset_export(const lfd_dataset* ds, uint32_t format, const char* path);
+
 /* Boosting indicators and scopes (lfd_boost_options). */
 #define LFD_BOOST_BY_LENGTH 0     /* success first, then shorter, then higher return */
 #define LFD_BOOST_BY_RETURN 1     /* higher return */

@@ -189,6 +189,33 @@ LFD_API lfd_status lfd_dataset_env_spec(const lfd_dataset* ds, char* buf, size_t
   });
 }
 
+LFD_API lfd_status lfd_dataset_add_episode(lfd_dataset* ds, int32_t quality_level,
+                                           uint32_t steps, const float* obs, const float* act,
+                                           const float* rewards, const float* final_obs,
+                                           uint32_t end_flags) {
+  return guard("lfd_dataset_add_episode", [&] {
+    auto h = dataset_rw(ds);
+    if (h->has_open_episode())
+      fail(LFD_E_STATE, "an episode is open; end or discard it before adding a whole one");
+    if (steps == 0) fail(LFD_E_INVALID_ARGUMENT, "steps is 0; an episode has at least one step");
+    require_arg(obs, "obs");
+    require_arg(act, "act");
+    const size_t od = h->obs_dim(), ad = h->action_space().dim;
+    Episode ep;
+    ep.quality_level = quality_level;
+    ep.end_flags = end_flags;
+    ep.obs.reserve((size_t{steps} + 1) * od);
+    ep.obs.assign(obs, obs + (final_obs ? size_t{steps} : size_t{steps} + 1) * od);
+    if (final_obs) ep.obs.insert(ep.obs.end(), final_obs, final_obs + od);
+    ep.act.assign(act, act + size_t{steps} * ad);
+    if (rewards)
+      ep.rew.assign(rewards, rewards + steps);
+    else
+      ep.rew.assign(steps, 0.0f);
+    h->add_episode(std::move(ep));
+  });
+}
+
 LFD_API lfd_status lfd_dataset_set_field(lfd_dataset* ds, const char* name, uint32_t offset,
                                          uint32_t size) {
   return guard("lfd_dataset_set_field", [&] {

@@ -403,4 +403,51 @@ int run_boost(const BoostCliOptions& o) {
   return 0;
 }
 
+uint32_t format_code(const std::string& name) {
+  static const std::vector<std::string> kNames = {"auto", "minari", "d4rl", "robomimic", "npz",
+                                                  "csv"};
+  const auto it = std::find(kNames.begin(), kNames.end(), name);
+  if (it == kNames.end()) throw Failure(LFD_E_INVALID_ARGUMENT, "unknown format '" + name + "'");
+  return static_cast<uint32_t>(it - kNames.begin());
+}
+
+int run_import(const ImportCliOptions& o) {
+  check_can_write(o.out, o.force);
+  std::vector<const char*> paths;
+  for (const std::string& p : o.inputs) paths.push_back(p.c_str());
+  lfd_import_options options = LFD_IMPORT_OPTIONS_INIT;
+  options.format = format_code(o.format);
+  options.levels_from_mask = o.levels_from_mask.c_str();
+  options.obs_keys = o.obs_keys.c_str();
+  options.level = o.level;
+  lfd_dataset* raw = nullptr;
+  check(lfd_dataset_import(paths.data(), static_cast<uint32_t>(paths.size()), &options, &raw));
+  Dataset ds(raw);
+  check(lfd_dataset_save(ds.get(), o.out.c_str()));
+  const struct lfd_dataset_info info = dataset_info(ds.get());
+  std::printf("imported %zu file%s: %llu episodes, %llu steps, obs %u, act %u%s\n",
+              o.inputs.size(), o.inputs.size() == 1 ? "" : "s",
+              static_cast<unsigned long long>(info.episodes),
+              static_cast<unsigned long long>(info.steps), info.obs_dim, info.act_dim,
+              info.action_kind == LFD_SPACE_DISCRETE ? " (discrete)" : "");
+  print_levels(summarize(ds.get()));
+  std::printf("saved %s\n", o.out.c_str());
+  return 0;
+}
+
+int run_export(const ExportCliOptions& o) {
+  const uint32_t format = format_code(o.format);
+  if (o.force) {
+    // --force replaces a file (a directory stays refused: export never deletes one).
+  }
+  if (format != LFD_FORMAT_MINARI) check_can_write(o.out, o.force);
+  Dataset ds = load_dataset(o.file);
+  check(lfd_dataset_export(ds.get(), format, o.out.c_str()));
+  const struct lfd_dataset_info info = dataset_info(ds.get());
+  std::printf("exported %llu episodes, %llu steps as %s: %s\n",
+              static_cast<unsigned long long>(info.episodes),
+              static_cast<unsigned long long>(info.steps), o.format.c_str(), o.out.c_str());
+  return 0;
+}
+
 }  // namespace lfd::cli

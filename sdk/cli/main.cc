@@ -198,6 +198,39 @@ int run(int argc, char** argv) {
   boost->add_option("-o,--out", bo.out, "output dataset (.lfdd)")->required();
   boost->add_flag("--force", bo.force, "overwrite the output if it exists");
 
+  ImportCliOptions im;
+  CLI::App* import = demos->add_subcommand(
+      "import", "Read Minari, D4RL, robomimic, NPZ or CSV demonstrations into an .lfdd "
+      "(several files: level i for the i-th; docs/interop.md)");
+  import->add_option("inputs", im.inputs, "input files (a Minari dataset is a directory)")
+      ->required()
+      ->check(CLI::ExistingPath);
+  import->add_option("-o,--out", im.out, "output dataset (.lfdd)")->required();
+  import->add_option("--format", im.format, "input format (auto: from each path)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "minari", "d4rl", "robomimic", "npz", "csv"}));
+  import->add_option("--levels-from-mask", im.levels_from_mask,
+                     "robomimic: masks whose demos get levels 0, 1, ... (e.g. better,okay,worse); "
+                     "demos in none are left out");
+  import->add_option("--obs-keys", im.obs_keys,
+                     "robomimic and Minari dict observations: keys to join, in order (default: "
+                     "every key, sorted)");
+  import->add_option("--level", im.level, "quality level of a single file's episodes when it "
+                     "does not rank them (-1 unknown)")
+      ->capture_default_str()
+      ->check(CLI::Range(-1, 1000));
+  import->add_flag("--force", im.force, "overwrite the output if it exists");
+
+  ExportCliOptions ex;
+  CLI::App* exp = demos->add_subcommand(
+      "export", "Write an .lfdd as Minari, D4RL, NPZ or CSV (docs/interop.md)");
+  exp->add_option("file", ex.file, "dataset (.lfdd)")->required()->check(CLI::ExistingFile);
+  exp->add_option("--format", ex.format, "output format")
+      ->required()
+      ->check(CLI::IsMember({"minari", "d4rl", "npz", "csv"}));
+  exp->add_option("-o,--out", ex.out, "output file (Minari: a new directory)")->required();
+  exp->add_flag("--force", ex.force, "overwrite an output file if it exists");
+
   CLI::App* expert = app.add_subcommand("expert", "Expert demonstrators (PPO snapshots)");
   expert->require_subcommand(1);
   ExpertTrainOptions et;
@@ -306,6 +339,8 @@ int run(int argc, char** argv) {
   if (*generate) return run_generate(gen);
   if (*stats) return run_stats(st);
   if (*boost) return run_boost(bo);
+  if (*import) return run_import(im);
+  if (*exp) return run_export(ex);
   if (*expert_train) return run_expert_train(et);
   if (*expert_list) return run_expert_list(expert_list_dir);
   if (*plot) return run_plot(pl);

@@ -42,12 +42,16 @@ void check_episode(const Episode& ep, uint32_t obs_dim, const ActionSpace& space
   if ((ep.end_flags & ~kKnownEndFlags) != 0)
     fail(code(LFD_E_INVALID_ARGUMENT), "episode %zu has unknown end flag bits 0x%x", index,
          ep.end_flags & ~kKnownEndFlags);
-  if (!all_finite(ep.obs.data(), ep.obs.size()))
-    fail(code(LFD_E_NUMERIC), "episode %zu has a NaN or infinite observation value", index);
-  if (!all_finite(ep.act.data(), ep.act.size()))
-    fail(code(LFD_E_NUMERIC), "episode %zu has a NaN or infinite action value", index);
-  if (!all_finite(ep.rew.data(), ep.rew.size()))
-    fail(code(LFD_E_NUMERIC), "episode %zu has a NaN or infinite reward", index);
+  // Names the row (time step) and column of the first bad value.
+  auto require_finite_rows = [&](const std::vector<float>& v, size_t width, const char* what) {
+    for (size_t i = 0; i < v.size(); ++i)
+      if (!std::isfinite(v[i]))
+        fail(code(LFD_E_NUMERIC), "episode %zu has a NaN or infinite %s at step %zu (value %zu)",
+             index, what, i / width, i % width);
+  };
+  require_finite_rows(ep.obs, obs_dim, "observation");
+  require_finite_rows(ep.act, space.dim, "action");
+  require_finite_rows(ep.rew, 1, "reward");
   if (space.is_discrete()) {
     for (size_t t = 0; t < ep.act.size(); ++t) {
       const float a = ep.act[t];

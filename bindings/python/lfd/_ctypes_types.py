@@ -99,6 +99,11 @@ class BoostResultStruct(_Sized):
                 ("replaced", u64), ("added", u64), ("rejected", u64)]
 
 
+class ImportOptionsStruct(_Sized):
+    _fields_ = [("struct_size", u32), ("format", u32), ("levels_from_mask", ctypes.c_char_p),
+                ("obs_keys", ctypes.c_char_p), ("level", ctypes.c_int32), ("reserved", u32)]
+
+
 class TrainReportStruct(_Sized):
     _fields_ = [("struct_size", u32), ("finished", u32), ("iteration", u64), ("steps", u64),
                 ("loss", ctypes.c_double), ("validation_loss", ctypes.c_double),

@@ -106,8 +106,11 @@ PROTOTYPES = {
     "lfd_eval": (_S, [c_handle, c_handle, ctypes.POINTER(EvalOptionsStruct), ctypes.POINTER(EvalResultStruct)]),
     "lfd_dataset_set_env_spec": (_S, [c_handle, _cp]),
     "lfd_dataset_env_spec": (_S, [c_handle, ctypes.c_char_p, _sz, c_size_t_p]),
+    "lfd_dataset_add_episode": (_S, [c_handle, i32, u32, c_float_p, c_float_p, c_float_p, c_float_p, u32]),
+    "lfd_dataset_import": (_S, [ctypes.POINTER(_cp), u32, ctypes.POINTER(ImportOptionsStruct), c_handle_p]),
+    "lfd_dataset_export": (_S, [c_handle, u32, _cp]),
     "lfd_dataset_boost": (_S, [c_handle, c_handle, c_handle, ctypes.POINTER(BoostOptionsStruct), ctypes.POINTER(BoostResultStruct), PROGRESS_FN, _vp]),
 }
 
 # Calls of the header's experimental section (not frozen; see lfd.h).
-EXPERIMENTAL = {"lfd_dataset_set_env_spec", "lfd_dataset_env_spec", "lfd_dataset_boost"}
+EXPERIMENTAL = {"lfd_dataset_set_env_spec", "lfd_dataset_env_spec", "lfd_dataset_add_episode", "lfd_dataset_import", "lfd_dataset_export", "lfd_dataset_boost"}

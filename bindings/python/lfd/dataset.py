@@ -4,7 +4,7 @@ import ctypes
 import os
 
 from . import _native as N
-from ._arrays import FloatIn, FloatOut
+from ._arrays import FloatIn, FloatOut, np
 from ._handle import Handle, new_handle
 from .info import DatasetInfo, EpisodeInfo, LevelInfo, _from_struct
 
@@ -64,6 +64,50 @@ class Dataset(Handle):
         ptr = new_handle()
         N.check(N.lib.lfd_dataset_load_memory(data, len(data), ctypes.byref(ptr)))
         return cls(_ptr=ptr)
+
+    FORMATS = {"auto": N.FORMAT_AUTO, "minari": N.FORMAT_MINARI, "d4rl": N.FORMAT_D4RL,
+               "robomimic": N.FORMAT_ROBOMIMIC, "npz": N.FORMAT_NPZ, "csv": N.FORMAT_CSV}
+
+    @classmethod
+    def _format(cls, name):
+        if name not in cls.FORMATS:
+            N.fail(N.E_INVALID_ARGUMENT, "format is %r; expected one of %s" %
+                   (name, ", ".join(sorted(cls.FORMATS))))
+        return cls.FORMATS[name]
+
+    @classmethod
+    def from_file(cls, path, format="auto", levels_from_mask=None, obs_keys=None, level=0):
+        """Reads demonstrations in another ecosystem's format (docs/interop.md):
+        a Minari dataset directory, D4RL-style or robomimic HDF5, .npz or .csv.
+
+        path: one path, or a list of paths forming one ranked dataset (the
+        episodes of the i-th file get quality level i). levels_from_mask:
+        robomimic mask names (list or "a,b,c") whose demos get levels 0, 1, ...;
+        obs_keys: observation keys to join, in order (default every key,
+        sorted); level: the level of a single file's episodes when the file
+        does not rank them. Needs liblfd_interop.so beside liblfd."""
+        paths = [path] if isinstance(path, (str, bytes, os.PathLike)) else list(path)
+        encoded = [N.encode(os.fspath(p), "path") for p in paths]
+        array = (ctypes.c_char_p * max(1, len(encoded)))(*encoded)
+        opts = N.ImportOptionsStruct()
+        opts.struct_size = ctypes.sizeof(opts)
+        opts.format = cls._format(format)
+        join = lambda v: ",".join(v) if isinstance(v, (list, tuple)) else v  # noqa: E731
+        opts.levels_from_mask = N.encode(join(levels_from_mask), "levels_from_mask") \
+            if levels_from_mask else None
+        opts.obs_keys = N.encode(join(obs_keys), "obs_keys") if obs_keys else None
+        opts.level = int(level)
+        ptr = new_handle()
+        N.check(N.lib.lfd_dataset_import(array, len(encoded), ctypes.byref(opts),
+                                         ctypes.byref(ptr)))
+        return cls(_ptr=ptr)
+
+    def to_file(self, path, format):
+        """Writes the complete episodes as "minari" (a new directory), "d4rl"
+        (HDF5), "npz" or "csv"; from_file gives back the same dataset bit for
+        bit (docs/interop.md)."""
+        N.check(N.lib.lfd_dataset_export(self._h, self._format(format),
+                                         N.encode(os.fspath(path), "path")))
 
     def set_action_bounds(self, low, high):
         """Box action bounds (act_dim values each; +-inf for none), or
@@ -141,6 +185,30 @@ class Dataset(Handle):
         """Closes the open episode with its last observation and LFD_END_* flags."""
         o = FloatIn(final_obs, self.obs_dim, "final_obs")
         N.check(N.lib.lfd_dataset_end_episode(self._h, o.ptr, end_flags))
+
+    def add_episode(self, obs, act, rewards=None, final_obs=None, end_flags=0, quality_level=0):
+        """Appends one whole episode in one call (lfd_dataset_add_episode).
+
+        obs: steps+1 rows of obs_dim (the last row is the final observation),
+        or steps rows with `final_obs` given; act: steps rows of act_dim (a
+        discrete dataset takes one integer index per step); rewards: steps
+        values or None for zeros. With numpy the arrays pass without a copy
+        per step. The dataset is unchanged unless every value is accepted."""
+        if act is None:
+            N.fail(N.E_INVALID_ARGUMENT, "act is None, expected the episode's actions")
+        if np is not None:
+            a_arr = np.asarray(act, dtype=np.float32)
+            steps = a_arr.shape[0] if a_arr.ndim > 0 else 1
+        else:
+            steps = len(act)
+        rows = steps if final_obs is not None else steps + 1
+        o = FloatIn(obs, rows * self.obs_dim, "obs")
+        a = FloatIn(act, steps * self.act_dim, "act")
+        r = FloatIn(rewards, steps, "rewards") if rewards is not None else None
+        f = FloatIn(final_obs, self.obs_dim, "final_obs") if final_obs is not None else None
+        N.check(N.lib.lfd_dataset_add_episode(
+            self._h, int(quality_level), steps, o.ptr, a.ptr, r.ptr if r else None,
+            f.ptr if f else None, int(end_flags)))
 
     def discard_episode(self):
         N.check(N.lib.lfd_dataset_discard_episode(self._h))
