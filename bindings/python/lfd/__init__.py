@@ -23,6 +23,7 @@ from .info import (DatasetInfo, EnvInfo, EpisodeInfo, EvalResult, LevelInfo, Pol
                    Progress, TrainReport)
 from .learner import Learner, learners
 from .policy import Policy
+from . import gym  # after Env: lfd.gym builds on it (numpy needed only when used)
 
 # The version of lfd.h this binding was generated from; version_string() is
 # the loaded library's (equal or newer).
@@ -52,7 +53,7 @@ __all__ = [
     "LFDError", "Config", "Dataset", "Env", "Learner", "Policy", "boost", "evaluate", "record",
     "learners", "envs", "version", "version_string", "abi_version", "library_path", "status_name",
     "DatasetInfo", "EnvInfo", "EpisodeInfo", "EvalResult", "LevelInfo", "PolicyInfo",
-    "Progress", "TrainReport", "HAVE_NUMPY", "set_log_callback",
+    "Progress", "TrainReport", "HAVE_NUMPY", "set_log_callback", "gym",
 ]
 
 

@@ -119,6 +119,17 @@ class Env(Handle):
         self._cache_info()
         return self
 
+    @classmethod
+    def from_gym(cls, env_or_factory, num_envs=None, *, horizon=None, name=None):
+        """A Python env with the Gymnasium API (reset(seed=...) -> (obs, info),
+        step(a) -> (obs, reward, terminated, truncated, info), Box or
+        Discrete spaces) as an lfd.Env, built on from_callbacks; with
+        num_envs=N and a factory (a callable returning a new env), an
+        lfd.gym.PyVecEnv of N independent lfd.Envs. See lfd.gym.from_gym and
+        docs/python_gym.md."""
+        from .gym import from_gym
+        return from_gym(env_or_factory, num_envs, horizon=horizon, name=name)
+
     def _make_callbacks(self, obs_dim, act_dim, state_dim, reset, step, get_state, set_state):
         from ._arrays import copy_from_pointer
 
