@@ -349,12 +349,13 @@ def _batch_space(space, n):
 
 class EnvSpec:
     """The part of gymnasium.envs.registration.EnvSpec that Gymnasium code
-    reads: id (the lfd spec with its options), entry_point ("lfd.gym:make"),
+    reads: id (the lfd env's name with its options), entry_point ("lfd.gym:make"),
     max_episode_steps (the horizon, None if 0), kwargs (make's arguments, so
     entry_point(**kwargs) makes the same env), additional_wrappers, and the
     flags reward_threshold, nondeterministic, order_enforce,
-    disable_env_checker, vector_entry_point. Used when gymnasium is absent;
-    with gymnasium, env.spec is gymnasium's EnvSpec where it accepts the id."""
+    disable_env_checker, vector_entry_point, and make(**kwargs). Used when
+    gymnasium is absent; with gymnasium, env.spec is gymnasium's EnvSpec where
+    its id parser accepts the name."""
 
     def __init__(self, id, entry_point, max_episode_steps, kwargs, vector_entry_point=None):
         self.id = id
@@ -367,6 +368,14 @@ class EnvSpec:
         self.disable_env_checker = False
         self.additional_wrappers = ()
         self.vector_entry_point = vector_entry_point
+        self.namespace, self.name, self.version = None, id, None
+
+    def make(self, **kwargs):
+        """The env this spec describes, made again (kwargs override)."""
+        args = dict(self.kwargs, **kwargs)
+        if self.entry_point is None:
+            return make_vec(**args)
+        return make(**args)
 
     def __repr__(self):
         return "EnvSpec(id=%r, entry_point=%r, max_episode_steps=%r, kwargs=%r)" % (
