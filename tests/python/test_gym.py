@@ -7,11 +7,15 @@ numpy is required (as by Gymnasium): without it these tests fail.
 """
 
 import math
+import os
+import subprocess
+import sys
+import tempfile
 import unittest
 
 import numpy as np
 
-from _common import lfd
+from _common import REPO, lfd, scaled_timeout
 
 SPEC = "builtin:point_reach"  # obs 6, box act 2 in [-1, 1], horizon 50
 
@@ -241,6 +245,9 @@ class GymEnvTest(unittest.TestCase):
             # The spec's entry point and kwargs make the same env again.
             with lfd.gym.make(**env.spec.kwargs) as again:
                 self.assertEqual(again.spec.id, env.spec.id)
+            with env.spec.make(horizon=40) as longer:
+                self.assertEqual(longer.spec.max_episode_steps, 40)
+                self.assertIn("actions=continuous", longer.spec.id)
         with self.assertRaises(lfd.LFDError) as ctx:
             lfd.gym.make(SPEC, no_such_option=1)
         self.assertEqual(ctx.exception.status, lfd.E_CONFIG)
@@ -638,6 +645,132 @@ class FromGymTest(unittest.TestCase):
                 learner.train(64)
             self.assertEqual(ctx.exception.status, lfd.E_CONFIG)
             self.assertIn("num_envs=1", str(ctx.exception))
+
+
+# A stand-in for the parts of gymnasium lfd.gym uses (not gymnasium itself,
+# which is not installed): its space classes, Env, VectorEnv, AutoresetMode,
+# batch_space and an EnvSpec whose id parser refuses "?".
+STUB = {
+    "gymnasium/__init__.py": """
+class Env:
+    metadata = {"render_modes": []}
+    render_mode = None
+    spec = None
+from . import spaces, vector, envs
+""",
+    "gymnasium/spaces.py": """
+import numpy as np
+class Box:
+    def __init__(self, low, high, shape=None, dtype=np.float32, seed=None):
+        self.shape, self.dtype = tuple(shape), np.dtype(dtype)
+        self.low = np.broadcast_to(np.asarray(low, dtype), shape)
+        self.high = np.broadcast_to(np.asarray(high, dtype), shape)
+class Discrete:
+    def __init__(self, n, seed=None, start=0):
+        self.n, self.start, self.shape = n, start, ()
+class MultiDiscrete:
+    def __init__(self, nvec, dtype=np.int64, seed=None, start=None):
+        self.nvec = np.asarray(nvec)
+""",
+    "gymnasium/vector/__init__.py": """
+import enum
+class VectorEnv:
+    closed = False
+class AutoresetMode(enum.Enum):
+    NEXT_STEP = "NextStep"
+    SAME_STEP = "SameStep"
+    DISABLED = "Disabled"
+from . import utils
+""",
+    "gymnasium/vector/utils.py": """
+def batch_space(space, n):
+    return ("batched", space, n)
+""",
+    "gymnasium/envs/__init__.py": "from . import registration\n",
+    "gymnasium/envs/registration.py": """
+class EnvSpec:
+    def __init__(self, id, entry_point=None, max_episode_steps=None, kwargs=None,
+                 vector_entry_point=None):
+        if "?" in id:
+            raise ValueError("bad id")
+        self.id, self.entry_point, self.max_episode_steps = id, entry_point, max_episode_steps
+        self.kwargs, self.vector_entry_point = kwargs, vector_entry_point
+""",
+}
+
+STUB_SCRIPT = r"""
+import sys
+sys.path.insert(0, %(stub)r)
+sys.path.insert(0, %(bindings)r)
+import gymnasium, lfd
+assert lfd.gym.have_gymnasium()
+env = lfd.gym.make("builtin:point_reach")
+assert isinstance(env, gymnasium.Env) and isinstance(env, lfd.gym.GymEnv), type(env).__mro__
+assert type(env.action_space) is gymnasium.spaces.Box and env.action_space.shape == (2,)
+assert type(env.observation_space) is gymnasium.spaces.Box
+assert type(env.spec) is gymnasium.envs.registration.EnvSpec, env.spec
+assert env.spec.entry_point == "lfd.gym:make" and env.spec.max_episode_steps == 50
+obs, info = env.reset(seed=0)
+env.step([0.0, 0.0])
+# A name gymnasium's parser refuses keeps lfd's own EnvSpec.
+assert type(lfd.gym.make("builtin:point_reach", horizon=5).spec) is lfd.gym.EnvSpec
+car = lfd.gym.make("builtin:mountain_car")
+assert type(car.action_space) is gymnasium.spaces.Discrete and car.action_space.n == 3
+venv = lfd.gym.make_vec("builtin:point_reach", 2,
+                        autoreset_mode=gymnasium.vector.AutoresetMode.SAME_STEP)
+assert isinstance(venv, gymnasium.vector.VectorEnv) and isinstance(venv, lfd.gym.GymVecEnv)
+assert venv.metadata["autoreset_mode"] is gymnasium.vector.AutoresetMode.SAME_STEP
+assert venv.action_space[0] == "batched" and venv.action_space[2] == 2
+venv.reset(seed=1)
+venv.step([[0.0, 0.0]] * 2)
+try:
+    lfd.gym.make_vec("builtin:point_reach", 2,
+                     autoreset_mode=gymnasium.vector.AutoresetMode.NEXT_STEP)
+except ValueError:
+    pass
+else:
+    raise AssertionError("NEXT_STEP accepted")
+print("ok")
+"""
+
+HIDDEN_SCRIPT = r"""
+import sys
+sys.path.insert(0, %(stub)r)
+sys.path.insert(0, %(bindings)r)
+import lfd
+env = lfd.gym.make("builtin:point_reach")
+print(lfd.gym.have_gymnasium(), type(env.action_space).__module__, type(env).__mro__[1].__name__)
+"""
+
+
+class WithGymnasiumTest(unittest.TestCase):
+    """The gymnasium branch of lfd.gym, against a stand-in gymnasium."""
+
+    def run_script(self, script, extra_env=None):
+        with tempfile.TemporaryDirectory() as stub:
+            for path, text in STUB.items():
+                full = os.path.join(stub, path)
+                os.makedirs(os.path.dirname(full), exist_ok=True)
+                with open(full, "w") as f:
+                    f.write(text)
+            code = script % {"stub": stub,
+                                  "bindings": os.path.join(REPO, "bindings", "python")}
+            env = dict(os.environ, **(extra_env or {}))
+            return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                                  text=True, timeout=scaled_timeout(60))
+
+    def test_gymnasium_spaces_and_base_classes(self):
+        proc = self.run_script(STUB_SCRIPT)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        self.assertEqual(proc.stdout.strip(), "ok")
+
+    def test_lfd_no_gymnasium_hides_it(self):
+        proc = self.run_script(HIDDEN_SCRIPT, {"LFD_NO_GYMNASIUM": "1"})
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        self.assertEqual(proc.stdout.split(), ["False", "lfd.gym", "object"])
+        proc = self.run_script(HIDDEN_SCRIPT)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        self.assertEqual(proc.stdout.split(), ["True", "gymnasium.spaces", "GymEnv"])
 
 
 class ImportTest(unittest.TestCase):
