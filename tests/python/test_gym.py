@@ -342,8 +342,8 @@ class GymVecEnvTest(unittest.TestCase):
             self.assertEqual([list(map(float, r)) for r in venv.reset(5)], a[0])
             for t in range(14):
                 obs, rew, flags, fin = venv.step(np.full((3, 2), 0.05 * t - 0.3, np.float32))
-                self.assertEqual(obs.tolist(), a[t + 1][0])
-                self.assertEqual(rew.tolist(), a[t + 1][1])
+                self.assertEqual(np.asarray(obs).tolist(), a[t + 1][0])
+                self.assertEqual(np.asarray(rew, np.float64).tolist(), a[t + 1][1])
         with self.assertRaises(TypeError):
             lfd.gym.make_vec(SPEC, 2).reset(seed=[1, 2])
 
