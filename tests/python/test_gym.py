@@ -248,6 +248,10 @@ class GymEnvTest(unittest.TestCase):
             with env.spec.make(horizon=40) as longer:
                 self.assertEqual(longer.spec.max_episode_steps, 40)
                 self.assertIn("actions=continuous", longer.spec.id)
+        # The classes take an lfd config (dict, "k=v" string or Config) too.
+        for config in ("horizon=9", lfd.Config(horizon=9)):
+            with lfd.gym.GymEnv(SPEC, config) as env, env.spec.make() as again:
+                self.assertEqual(again.spec.max_episode_steps, 9)
         with self.assertRaises(lfd.LFDError) as ctx:
             lfd.gym.make(SPEC, no_such_option=1)
         self.assertEqual(ctx.exception.status, lfd.E_CONFIG)

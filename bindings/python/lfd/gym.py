@@ -414,6 +414,18 @@ def _options_config(options, max_episode_steps):
     return config
 
 
+def _config_kwargs(config):
+    """make()'s keyword arguments for a config given as a dict, str or Config."""
+    if config is None:
+        return {}
+    if isinstance(config, dict):
+        return dict(config)
+    if isinstance(config, str):
+        pairs = [p.split("=", 1) for p in config.split(";") if p]
+        return {k: v for k, v in pairs}
+    return {k: config[k] for k in config.keys()}
+
+
 def _check_render_mode(render_mode):
     if render_mode is not None:
         raise ValueError("lfd envs do not render: render_mode must be None, not %r" %
@@ -454,7 +466,7 @@ class GymEnv:
         bounds = None if self.lfd_env.discrete else self.lfd_env.action_bounds()
         self.observation_space, self.action_space = _lfd_spaces(info, bounds)
         kwargs = {"spec": spec}
-        kwargs.update(_make_kwargs if _make_kwargs is not None else dict(config or {}))
+        kwargs.update(_make_kwargs if _make_kwargs is not None else _config_kwargs(config))
         self.spec = _make_spec(self.lfd_env.name, self.lfd_env.horizon, kwargs, vector=False)
         self._np_random = None
         self._np_random_seed = None
@@ -601,7 +613,7 @@ class GymVecEnv:
                 pass
         self.metadata = {"render_modes": [], "autoreset_mode": mode}
         kwargs = {"spec": spec, "num_envs": num_envs}
-        kwargs.update(_make_kwargs if _make_kwargs is not None else dict(config or {}))
+        kwargs.update(_make_kwargs if _make_kwargs is not None else _config_kwargs(config))
         self.spec = _make_spec(name, horizon, kwargs, vector=True)
         self._np_random = None
         self._np_random_seed = None
