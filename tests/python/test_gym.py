@@ -640,9 +640,9 @@ class FromGymTest(unittest.TestCase):
             lfd.Env.from_gym(42)
 
     def test_online_learner_copies_need_a_spec(self):
-        """What "callback envs allow one" is: an online learner's num_envs > 1
-        copies the env from its name, which a Python env has not (needs a C
-        change; docs/python_gym.md)."""
+        # What "callback envs allow one" is: an online learner's num_envs > 1
+        # copies the env from its name, which a Python env has not (needs a C
+        # change; docs/python_gym.md).
         with lfd.Env.from_gym(Line()) as env, lfd.Learner("ppo", {"num_envs": 2}) as learner:
             learner.set_env(env)
             with self.assertRaises(lfd.LFDError) as ctx:
