@@ -562,6 +562,15 @@ typedef struct lfd_env_callbacks {
   const uint32_t* field_sizes;
   /* Optional (NULL): a scripted expert; writes act_dim floats for `obs`. */
   int32_t (*expert_act)(const float* obs, float* act_out, void* user);
+  /* ---- read only when struct_size covers it (lfd 1.2.x, experimental
+     until the next ABI version) ---- */
+  /* Optional (NULL): makes an independent copy of this env -- a new
+     simulator instance of the same task, in its own state -- and writes
+     the copy's user pointer to *user_out. The copy is driven through these
+     same callbacks with that pointer, and destroy(*user_out) ends it.
+     Online learners asked for num_envs > 1 copy a host env this way (an
+     env made from a spec is copied from its spec instead). */
+  int32_t (*clone)(void* user, void** user_out);
 } lfd_env_callbacks;
 
 /** Size of lfd_env_callbacks as version 1.0 defined it (through `destroy`). */

@@ -58,6 +58,13 @@ class CallbackEnv : public Env {
     check("set_state", [&] { return cb_.set_state(state, obs, user_); });
   }
 
+  std::unique_ptr<Env> clone() override {
+    if (cb_.clone == nullptr) return nullptr;
+    void* copy = nullptr;
+    check("clone", [&] { return cb_.clone(user_, &copy); });
+    return std::make_unique<CallbackEnv>(spec_, cb_, copy);
+  }
+
   void do_expert_act(const float* obs, float* act) override {
     if (cb_.expert_act == nullptr) Env::do_expert_act(obs, act);
     check("expert_act", [&] { return cb_.expert_act(obs, act, user_); });

@@ -55,6 +55,10 @@ class Env {
   // LFD_E_INVALID_ARGUMENT when t is not below the horizon.
   void continue_episode_at(uint32_t t);
   bool episode_active() const { return active_; }
+  // An independent copy of this env (same task, its own state, not reset),
+  // or nullptr when the env cannot copy itself; online learners copy envs
+  // made from a spec by their spec instead. Throws what the copy raised.
+  virtual std::unique_ptr<Env> clone() { return nullptr; }
 
  protected:
   explicit Env(EnvSpec spec) : spec_(std::move(spec)) {}

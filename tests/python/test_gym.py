@@ -639,16 +639,47 @@ class FromGymTest(unittest.TestCase):
         with self.assertRaises(TypeError):
             lfd.Env.from_gym(42)
 
-    def test_online_learner_copies_need_a_spec(self):
-        # What "callback envs allow one" is: an online learner's num_envs > 1
-        # copies the env from its name, which a Python env has not (needs a C
-        # change; docs/python_gym.md).
+    def test_online_learner_copies_need_a_factory(self):
+        # An env instance cannot be copied: a learner's num_envs > 1 is refused.
         with lfd.Env.from_gym(Line()) as env, lfd.Learner("ppo", {"num_envs": 2}) as learner:
             learner.set_env(env)
             with self.assertRaises(lfd.LFDError) as ctx:
                 learner.train(64)
             self.assertEqual(ctx.exception.status, lfd.E_CONFIG)
-            self.assertIn("num_envs=1", str(ctx.exception))
+            self.assertIn("clone callback", str(ctx.exception))
+
+    def test_online_learner_copies_a_factory_env(self):
+        made = []
+
+        def factory():
+            made.append(Line(limit=20))
+            return made[-1]
+
+        with lfd.Env.from_gym(factory) as env:
+            with lfd.Learner("ppo", {"num_envs": 3, "steps_per_rollout": 32, "seed": 1}) as learner:
+                learner.set_env(env)
+                learner.train(3 * 32 * 2)
+                # The env and the learner's two copies, each stepped by the learner.
+                self.assertEqual(len(made), 3)
+                self.assertTrue(all(m.steps > 0 for m in made), [m.steps for m in made])
+                self.assertEqual(len({id(m.rng) for m in made}), 3)
+            # Destroying the learner closes its copies, not the host's env.
+            self.assertEqual([m.closed for m in made], [False, True, True])
+
+    def test_an_exception_in_a_copy_raises(self):
+        made = []
+
+        def factory():
+            made.append(Line(limit=20, fail_at=None if not made else 5))
+            return made[-1]
+
+        with lfd.Env.from_gym(factory) as env:
+            with lfd.Learner("ppo", {"num_envs": 2, "steps_per_rollout": 32}) as learner:
+                learner.set_env(env)
+                with self.assertRaises(lfd.LFDError) as ctx:
+                    learner.train(64)
+                self.assertEqual(ctx.exception.status, lfd.E_CALLBACK)
+                self.assertIsInstance(ctx.exception.__cause__, RuntimeError)
 
 
 # A stand-in for the parts of gymnasium lfd.gym uses (not gymnasium itself,

@@ -58,6 +58,7 @@ GET_STATE_FN = ctypes.CFUNCTYPE(i32, c_double_p, ctypes.c_void_p)
 SET_STATE_FN = ctypes.CFUNCTYPE(i32, c_double_p, c_float_p, ctypes.c_void_p)
 DESTROY_FN = ctypes.CFUNCTYPE(None, ctypes.c_void_p)
 EXPERT_FN = ctypes.CFUNCTYPE(i32, c_float_p, c_float_p, ctypes.c_void_p)
+CLONE_FN = ctypes.CFUNCTYPE(i32, ctypes.c_void_p, ctypes.POINTER(ctypes.c_void_p))
 
 
 class EnvCallbacksStruct(_Sized):
@@ -70,7 +71,9 @@ class EnvCallbacksStruct(_Sized):
                 # version 2 (lfd 1.1)
                 ("num_fields", u32), ("field_names", ctypes.POINTER(ctypes.c_char_p)),
                 ("field_offsets", c_uint32_p), ("field_sizes", c_uint32_p),
-                ("expert_act", EXPERT_FN)]
+                ("expert_act", EXPERT_FN),
+                # lfd 1.2.x (experimental)
+                ("clone", CLONE_FN)]
 
 
 class ProgressStruct(ctypes.Structure):

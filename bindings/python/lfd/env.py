@@ -75,7 +75,7 @@ class Env(Handle):
     @classmethod
     def from_callbacks(cls, obs_dim, act_dim, reset, step, *, n_actions=0, horizon=0,
                        action_low=None, action_high=None, name=None, get_state=None,
-                       set_state=None, state_dim=0):
+                       set_state=None, state_dim=0, clone=None):
         """An env whose dynamics are Python functions:
 
         reset(seed) -> obs (obs_dim values)
@@ -85,14 +85,18 @@ class Env(Handle):
         get_state() -> state_dim values; set_state(state) -> obs (optional)
 
         n_actions > 0 makes the action space discrete (act_dim must be 1).
+        clone() -> a new, independent instance of the same task, as a dict
+            with "reset" and "step" (and optionally "get_state", "set_state",
+            "close") of the signatures above (optional): online learners
+            asked for num_envs > 1 make their copies of the env with it.
         A callback that raises makes the lfd call fail: the binding raises
         LFDError LFD_E_CALLBACK with the Python exception as __cause__.
         """
         self = cls.__new__(cls)
         self._ptr = None
         self._callback_error = None
-        c_reset, c_step, c_get, c_set, c_destroy = self._make_callbacks(
-            obs_dim, act_dim, state_dim, reset, step, get_state, set_state)
+        c_reset, c_step, c_get, c_set, c_destroy, c_clone = self._make_callbacks(
+            obs_dim, act_dim, state_dim, reset, step, get_state, set_state, clone)
         table = N.EnvCallbacksStruct()
         table.obs_dim = obs_dim
         table.act_dim = act_dim
@@ -111,8 +115,11 @@ class Env(Handle):
         table.get_state = c_get
         table.set_state = c_set
         table.destroy = c_destroy
-        # The library copies the table, but the functions must outlive the env.
-        self._callbacks = (table, c_reset, c_step, c_get, c_set, c_destroy, low, high, name_bytes)
+        table.clone = c_clone
+        # The library copies the table, but the functions must outlive the env
+        # (and its copies, which a learner holding this object may still drive).
+        self._callbacks = (table, c_reset, c_step, c_get, c_set, c_destroy, c_clone, low, high,
+                           name_bytes)
         ptr = new_handle()
         N.check(N.lib.lfd_env_create_callbacks(ctypes.byref(table), None, ctypes.byref(ptr)))
         self._ptr = ptr
@@ -130,8 +137,19 @@ class Env(Handle):
         from .gym import from_gym
         return from_gym(env_or_factory, num_envs, horizon=horizon, name=name)
 
-    def _make_callbacks(self, obs_dim, act_dim, state_dim, reset, step, get_state, set_state):
+    def _make_callbacks(self, obs_dim, act_dim, state_dim, reset, step, get_state, set_state,
+                        clone=None):
         from ._arrays import copy_from_pointer
+
+        # Instance 0 is this env; the copies made through clone are 1, 2, ...
+        # and the C side passes each one's number back as `user`.
+        instances = {0: {"reset": reset, "step": step, "get_state": get_state,
+                         "set_state": set_state}}
+        self._instances = instances
+        next_id = [1]
+
+        def of(user):
+            return instances[user or 0]
 
         def guard(fn):
             def wrapped(*args):
@@ -145,10 +163,10 @@ class Env(Handle):
             return wrapped
 
         def c_reset(seed, obs_out, user):
-            copy_to_pointer(reset(seed), obs_out, obs_dim, "reset() result")
+            copy_to_pointer(of(user)["reset"](seed), obs_out, obs_dim, "reset() result")
 
         def c_step(act, obs_out, reward_out, flags_out, user):
-            result = step(copy_from_pointer(act, act_dim))
+            result = of(user)["step"](copy_from_pointer(act, act_dim))
             if not isinstance(result, (tuple, list)) or len(result) != 3:
                 raise TypeError("step() must return (obs, reward, end_flags)")
             obs, reward, flags = result
@@ -157,20 +175,41 @@ class Env(Handle):
             flags_out[0] = int(flags)
 
         def c_get_state(state_out, user):
-            copy_to_pointer(get_state(), state_out, state_dim, "get_state() result")
+            copy_to_pointer(of(user)["get_state"](), state_out, state_dim, "get_state() result")
 
         def c_set_state(state, obs_out, user):
-            obs = set_state(copy_from_pointer(state, state_dim))
+            obs = of(user)["set_state"](copy_from_pointer(state, state_dim))
             copy_to_pointer(obs, obs_out, obs_dim, "set_state() observation")
 
+        def c_clone(user, user_out):
+            inst = clone()
+            if not isinstance(inst, dict) or not callable(inst.get("reset")) or \
+                    not callable(inst.get("step")):
+                raise TypeError("clone() must return a dict with callables 'reset' and 'step', "
+                                "not %r" % (inst,))
+            if with_state and not (callable(inst.get("get_state")) and
+                                   callable(inst.get("set_state"))):
+                raise TypeError("clone() of an env with get_state/set_state must return them too")
+            k = next_id[0]
+            next_id[0] += 1
+            instances[k] = inst
+            user_out[0] = k
+
         def c_destroy(user):
-            pass
+            inst = instances.pop(user, None) if user else None
+            close = inst.get("close") if inst else None
+            if close is not None:
+                try:
+                    close()
+                except BaseException:  # destroy cannot fail; nothing may reach the C frame
+                    pass
 
         with_state = get_state is not None and set_state is not None
         return (N.RESET_FN(guard(c_reset)), N.STEP_FN(guard(c_step)),
                 N.GET_STATE_FN(guard(c_get_state)) if with_state else N.GET_STATE_FN(),
                 N.SET_STATE_FN(guard(c_set_state)) if with_state else N.SET_STATE_FN(),
-                N.DESTROY_FN(c_destroy))
+                N.DESTROY_FN(c_destroy),
+                N.CLONE_FN(guard(c_clone)) if clone is not None else N.CLONE_FN())
 
     def _call(self, status):
         check_with_callbacks(status, self)

@@ -807,30 +807,30 @@ def _is_env(obj):
     return not isinstance(obj, type) and hasattr(obj, "reset") and hasattr(obj, "step")
 
 
-def _wrap_gym(genv, horizon=None, name=None):
+def _gym_shape(genv):
+    """What lfd needs of a Gymnasium-style env's spaces (a dict)."""
     obs_space = genv.observation_space
     act_space = genv.action_space
     obs_kind = _space_kind(obs_space, "observation_space")
     act_kind = _space_kind(act_space, "action_space")
-    obs_dim = int(np.prod(obs_space.shape)) if obs_kind == "box" else 1
-    spec = getattr(genv, "spec", None)
-    if horizon is None:
-        horizon = getattr(spec, "max_episode_steps", None) or 0
-    if name is None:
-        name = "python:" + str(getattr(spec, "id", None) or type(genv).__name__)
+    shape = {"obs_dim": int(np.prod(obs_space.shape)) if obs_kind == "box" else 1,
+             "act_kind": act_kind}
     if act_kind == "box":
-        act_shape = tuple(act_space.shape)
-        act_dtype = np.dtype(getattr(act_space, "dtype", np.float32) or np.float32)
-        act_dim = int(np.prod(act_shape))
-        low = np.asarray(act_space.low, dtype=np.float64).reshape(-1)
-        high = np.asarray(act_space.high, dtype=np.float64).reshape(-1)
-        # lfd's callback table takes finite bounds for every coordinate or none.
-        bounded = bool(np.all(np.isfinite(low)) and np.all(np.isfinite(high)))
-        n_actions, start = 0, 0
+        shape["act_shape"] = tuple(act_space.shape)
+        shape["act_dtype"] = np.dtype(getattr(act_space, "dtype", np.float32) or np.float32)
+        shape["act_dim"] = int(np.prod(shape["act_shape"]))
+        shape["low"] = np.asarray(act_space.low, dtype=np.float64).reshape(-1)
+        shape["high"] = np.asarray(act_space.high, dtype=np.float64).reshape(-1)
+        shape["n_actions"], shape["start"] = 0, 0
     else:
-        act_dim, n_actions = 1, int(act_space.n)
-        start = int(getattr(act_space, "start", 0))
-        bounded = False
+        shape["act_dim"], shape["n_actions"] = 1, int(act_space.n)
+        shape["start"] = int(getattr(act_space, "start", 0))
+    return shape
+
+
+def _gym_instance(genv, shape):
+    """The reset/step/close callables lfd drives one Python env through."""
+    act_kind = shape["act_kind"]
 
     def reset(seed):
         result = genv.reset(seed=int(seed))
@@ -841,9 +841,9 @@ def _wrap_gym(genv, horizon=None, name=None):
 
     def step(act):
         if act_kind == "box":
-            action = np.asarray(act, dtype=act_dtype).reshape(act_shape)
+            action = np.asarray(act, dtype=shape["act_dtype"]).reshape(shape["act_shape"])
         else:
-            action = start + int(act[0])
+            action = shape["start"] + int(act[0])
         result = genv.step(action)
         if not isinstance(result, tuple) or len(result) != 5:
             raise TypeError("step() of %r must return (obs, reward, terminated, truncated, "
@@ -855,10 +855,47 @@ def _wrap_gym(genv, horizon=None, name=None):
             flags |= N.END_SUCCESS
         return np.asarray(obs, dtype=np.float32).reshape(-1), float(reward), flags
 
+    def close():
+        if hasattr(genv, "close"):
+            genv.close()
+
+    return {"reset": reset, "step": step, "close": close}
+
+
+def _wrap_gym(genv, horizon=None, name=None, factory=None):
+    shape = _gym_shape(genv)
+    spec = getattr(genv, "spec", None)
+    if horizon is None:
+        horizon = getattr(spec, "max_episode_steps", None) or 0
+    if name is None:
+        name = "python:" + str(getattr(spec, "id", None) or type(genv).__name__)
+    bounded = False
+    if shape["act_kind"] == "box":
+        # lfd's callback table takes finite bounds for every coordinate or none.
+        bounded = bool(np.all(np.isfinite(shape["low"])) and np.all(np.isfinite(shape["high"])))
+    inst = _gym_instance(genv, shape)
+
+    clone = None
+    if factory is not None:
+        def clone():
+            # A learner's copy (num_envs > 1): a new Python env from the factory,
+            # which must have the same spaces.
+            copy = _call_factory(factory)
+            other = _gym_shape(copy)
+            same = all(np.array_equal(other[k], shape[k]) if isinstance(shape[k], np.ndarray)
+                       else other[k] == shape[k] for k in shape)
+            if not same:
+                if hasattr(copy, "close"):
+                    copy.close()
+                raise ValueError("the factory made an env whose spaces differ from the first one's")
+            return _gym_instance(copy, other)
+
     env = _FromGymEnv.from_callbacks(
-        obs_dim, act_dim, reset, step, n_actions=n_actions, horizon=int(horizon),
-        action_low=low.astype(np.float32) if bounded else None,
-        action_high=high.astype(np.float32) if bounded else None, name=name)
+        shape["obs_dim"], shape["act_dim"], inst["reset"], inst["step"],
+        n_actions=shape["n_actions"], horizon=int(horizon),
+        action_low=shape["low"].astype(np.float32) if bounded else None,
+        action_high=shape["high"].astype(np.float32) if bounded else None, name=name,
+        clone=clone)
     env.gym_env = genv
     return env
 
@@ -869,10 +906,13 @@ def from_gym(env_or_factory, num_envs=None, *, horizon=None, name=None):
     observation_space / action_space Box (shape, low, high) or Discrete (n))
     as lfd envs, for lfd.record, lfd.evaluate, lfd.boost and learners.
 
-    num_envs None: env_or_factory is an env (or a factory called once);
-    returns one lfd.Env. num_envs N >= 1: env_or_factory must be a factory
-    (a callable returning a new env, e.g. a class or lambda: gym.make(id));
-    returns a PyVecEnv of N independent lfd.Envs, one per call.
+    num_envs None: env_or_factory is an env, or a factory called once;
+    returns one lfd.Env. Made from a factory, that env can copy itself: an
+    online learner configured with num_envs = N calls the factory for each
+    of its N - 1 copies (lfd_env_callbacks.clone). num_envs N >= 1:
+    env_or_factory must be a factory (a callable returning a new env, e.g.
+    a class or lambda: gym.make(id)); returns a PyVecEnv of N independent
+    lfd.Envs, one per call, for recording and evaluation.
 
     Observations are flattened to float32 (a Discrete observation is one
     float, its value); a Box action space becomes lfd box actions of its
@@ -889,8 +929,10 @@ def from_gym(env_or_factory, num_envs=None, *, horizon=None, name=None):
     """
     _need_numpy()
     if num_envs is None:
-        genv = env_or_factory if _is_env(env_or_factory) else _call_factory(env_or_factory)
-        return _wrap_gym(genv, horizon, name)
+        if _is_env(env_or_factory):
+            return _wrap_gym(env_or_factory, horizon, name)
+        # Made by a factory: the env can copy itself (learners' num_envs > 1).
+        return _wrap_gym(_call_factory(env_or_factory), horizon, name, factory=env_or_factory)
     if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
         raise ValueError("num_envs must be a positive int, not %r" % (num_envs,))
     if _is_env(env_or_factory):

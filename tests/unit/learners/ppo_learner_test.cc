@@ -71,12 +71,12 @@ TEST(PpoLearnerTest, ConfigErrorsAreNamed) {
   EXPECT_NE(msg.find("num_threads"), std::string::npos) << msg;
   EXPECT_EQ(code_of([] { PpoLearner l(Config{{"lr_schedule", "cosine"}}); }), LFD_E_CONFIG);
 
-  // A host env cannot be copied.
+  // A host env that cannot copy itself (no clone) cannot give num_envs > 1.
   Bandit host;
   PpoLearner l(Config{{"num_envs", "2"}, {"steps_per_rollout", "8"}});
   l.set_env(&host);
   EXPECT_EQ(code_of([&] { l.train(16, nullptr, nullptr); }, &msg), LFD_E_CONFIG);
-  EXPECT_NE(msg.find("num_envs=1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("needs a clone callback"), std::string::npos) << msg;
 }
 
 TEST(PpoLearnerTest, NeedsAnEnvAndTrainingBeforeExport) {
