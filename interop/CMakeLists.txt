@@ -14,21 +14,22 @@ if(NOT HDF5_FOUND OR NOT ZLIB_FOUND OR NOT nlohmann_json_FOUND)
 endif()
 
 file(GLOB LFD_INTEROP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(FILTER LFD_INTEROP_SOURCES EXCLUDE REGEX "entry\\.cc$")
-# The formats as a static library (the fuzz targets link it), the shared
-# library around it exporting only lfd_interop_entry.
+list(FILTER LFD_INTEROP_SOURCES EXCLUDE REGEX "(entry|bridge)\\.cc$")
+# The formats as a static library that needs no liblfd (only lfd.h's types:
+# the fuzz targets link it), and the shared library around it -- the bridge to
+# lfd_dataset and the entry -- exporting only lfd_interop_entry.
 add_library(lfd_interop_impl STATIC ${LFD_INTEROP_SOURCES})
 target_include_directories(lfd_interop_impl PUBLIC ${CMAKE_SOURCE_DIR}/include
                            ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(lfd_interop_impl PUBLIC ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
-target_link_libraries(lfd_interop_impl PUBLIC lfd ${HDF5_C_LIBRARIES} ZLIB::ZLIB
+target_link_libraries(lfd_interop_impl PUBLIC ${HDF5_C_LIBRARIES} ZLIB::ZLIB
                       nlohmann_json::nlohmann_json)
 target_compile_options(lfd_interop_impl PRIVATE ${LFD_WARNINGS})
 set_target_properties(lfd_interop_impl PROPERTIES POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
-add_library(lfd_interop SHARED entry.cc)
-target_link_libraries(lfd_interop PRIVATE lfd_interop_impl)
+add_library(lfd_interop SHARED entry.cc bridge.cc)
+target_link_libraries(lfd_interop PRIVATE lfd_interop_impl lfd)
 target_compile_options(lfd_interop PRIVATE ${LFD_WARNINGS})
 set_target_properties(lfd_interop PROPERTIES
   OUTPUT_NAME lfd_interop

@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """The layout rules of docs/ARCHITECTURE.md ("Layout rules"), checked on the tree.
 
-  1. Unique file basenames across the code (sdk, adapters, bindings, samples, bench, tests).
+  1. Unique file basenames across the code (sdk, adapters, interop, bindings, samples, bench,
+     tests).
   2. Include layering: a folder of sdk/ includes only itself and the folders below it;
-     the CLI, samples and adapters only the public headers (and, for adapters, their own
-     folder and adapters/common); the FlatBuffers headers only sdk/data.
-  3. One namespace rule for shipped code (sdk/, adapters/).
+     the CLI, samples, adapters and interop only the public headers (and their own
+     folder; adapters also adapters/common); the FlatBuffers headers only sdk/data.
+  3. One namespace rule for shipped code (sdk/, adapters/, interop/).
   4. Include guards named after the path (LFD_<PATH>_H_).
 
 Usage: check_layout.py [ROOT]     exit status 1 and one line per violation on failure
@@ -17,7 +18,7 @@ import sys
 
 ROOT = os.path.abspath(next((a for a in sys.argv[1:] if not a.startswith("--")),
                             os.path.join(os.path.dirname(__file__), "..", "..")))
-CODE_DIRS = ["sdk", "adapters", "bindings", "samples", "bench", "tests", "include"]
+CODE_DIRS = ["sdk", "adapters", "interop", "bindings", "samples", "bench", "tests", "include"]
 SOURCE_EXT = (".cc", ".h", ".c", ".py", ".inc")
 # Frozen copies of released public headers (tests/abi/v1_0/include: the 1.0
 # lfd.h, byte for byte), which the ABI tests compile old hosts against.
@@ -48,7 +49,7 @@ TOP_NAMESPACE = {
     "sdk/core": "lfd", "sdk/data": "lfd", "sdk/env": "lfd", "sdk/eval": "lfd",
     "sdk/policy": "lfd", "sdk/learners": "lfd", "sdk/nn": "lfd::nn", "sdk/rl": "lfd::rl",
     "sdk/capi": "lfd::capi", "sdk/cli": "lfd::cli", "adapters/common": "lfd_adapter",
-    "adapters/mujoco": "lfd_mujoco", "adapters/bullet": "lfd_bullet",
+    "adapters/mujoco": "lfd_mujoco", "adapters/bullet": "lfd_bullet", "interop": "lfd_interop",
 }
 NESTED_OK = {"internal", "testing"}
 
@@ -107,7 +108,7 @@ def check_includes(rel, text, errors):
             elif top not in BELOW and top not in ("schemas",):
                 errors.append("%s: includes %s, which is no sdk folder" % (rel, inc))
             continue
-        if any(rel.startswith(h + "/") for h in HOSTS) or rel.startswith("adapters/"):
+        if any(rel.startswith(h + "/") for h in HOSTS) or rel.startswith(("adapters/", "interop/")):
             if "/" in inc or not (os.path.exists(os.path.join(ROOT, here, inc)) or
                                   (rel.startswith("adapters/") and os.path.exists(
                                       os.path.join(ROOT, "adapters/common", inc)))):
