@@ -38,6 +38,21 @@ for kind in dataset policy checkpoint; do
     status=1
   fi
 done
+# The interop readers (liblfd_interop): NPZ and CSV from the committed seeds,
+# the HDF5 importers from structure the fuzzer decides (no seeds needed).
+for kind in npz csv hdf5; do
+  target="interop_${kind}_fuzz"
+  echo "== $target for ${seconds}s"
+  work="$bin/work/interop_$kind"
+  mkdir -p "$work"
+  seeds=()
+  [[ $kind != hdf5 ]] && seeds=("$root/tests/data/interop")
+  if ! "$bin/$target" -max_total_time="$seconds" -rss_limit_mb=2048 -max_len=16384 \
+      -timeout=10 -print_final_stats=1 -artifact_prefix="$artifacts/interop-$kind-" \
+      "$work" "${seeds[@]}" 2>&1 | tail -n 25; then
+    status=1
+  fi
+done
 # Random sequences of public calls (tests/fuzz/api_sequence_fuzz.cc): no seed
 # corpus, the programs grow from nothing.
 echo "== api_sequence_fuzz for ${seconds}s"

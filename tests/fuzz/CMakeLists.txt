@@ -28,6 +28,18 @@ target_link_options(api_sequence_fuzz PRIVATE -fsanitize=fuzzer,address,undefine
 set_target_properties(api_sequence_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
 list(APPEND LFD_FUZZ_TARGETS api_sequence_fuzz)
 
+# The interop readers (liblfd_interop's static formats library).
+if(TARGET lfd_interop_impl)
+  foreach(t interop_npz_fuzz interop_csv_fuzz interop_hdf5_fuzz)
+    add_executable(${t} ${t}.cc)
+    target_link_libraries(${t} PRIVATE lfd_interop_impl)
+    target_compile_options(${t} PRIVATE ${LFD_WARNINGS} -fsanitize=fuzzer,address,undefined)
+    target_link_options(${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+    set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+    list(APPEND LFD_FUZZ_TARGETS ${t})
+  endforeach()
+endif()
+
 # Writes the seed corpora (golden files plus small generated files).
 add_executable(lfd_fuzz_seeds fuzz_seeds.cc)
 target_link_libraries(lfd_fuzz_seeds PRIVATE lfd_data)
