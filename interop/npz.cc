@@ -70,8 +70,11 @@ std::map<std::string, std::string> read_zip(const std::string& bytes, const std:
              name.c_str());
       raw = bytes.substr(data, csize);
     } else if (method == 8) {
-      if (usize > (1u << 31))
-        fail(LFD_E_FORMAT, "%s: the zip entry '%s' is too large", where.c_str(), name.c_str());
+      // Deflate expands at most about 1032:1; a larger claim is a damaged
+      // (or hostile) header, refused before anything is allocated.
+      if (usize > (1u << 31) || uint64_t{usize} > uint64_t{csize} * 1032 + 64)
+        fail(LFD_E_FORMAT, "%s: the zip entry '%s' claims %u bytes from %u compressed ones "
+             "(damaged)", where.c_str(), name.c_str(), usize, csize);
       raw.resize(usize);
       z_stream z{};
       if (inflateInit2(&z, -MAX_WBITS) != Z_OK)
