@@ -1249,6 +1249,29 @@ LFD_API lfd_status lfd_dataset_boost(lfd_dataset* ds, const lfd_policy* policy, 
                                      const lfd_boost_options* options, lfd_boost_result* out,
                                      lfd_progress_fn cb, void* user);
 
+/** Writes `policy` as an ONNX model (docs/onnx.md) to `path`, atomically
+ *  like every save: one graph, opset 13 (IR version 7), input "obs"
+ *  [N, obs_dim] float32 (raw observations), output "action" [N, act_dim]
+ *  float32, exactly what lfd_policy_act returns (a discrete policy's index
+ *  as a float). The observation normalizer, the network "pi", a Gaussian
+ *  head's mean, the tanh squash and the clip to the action bounds, and the
+ *  categorical argmax are nodes of the graph. Policies that act by a
+ *  procedure (LFD_ACT_PROCEDURE, e.g. VINS's shooting) are refused: their
+ *  candidates come from a generator seeded by a hash of the observation,
+ *  which no ONNX graph computes. Experimental until the interchange calls
+ *  of the next ABI version settle. Thread-safe with lfd_policy_act* on the
+ *  same policy. Errors: LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (NULL
+ *  or empty path), LFD_E_UNSUPPORTED (a procedure policy, naming it),
+ *  LFD_E_IO (the file could not be written; it is left as it was). */
+LFD_API lfd_status lfd_policy_export_onnx(const lfd_policy* policy, const char* path);
+
+/** The same ONNX model as bytes, with the 1.2 buffer protocol (buf = NULL,
+ *  capacity = 0 is a size query; LFD_E_BUFFER_TOO_SMALL with the size in
+ *  *size_out). Errors: LFD_E_INVALID_HANDLE, LFD_E_INVALID_ARGUMENT (NULL
+ *  size_out), LFD_E_UNSUPPORTED, LFD_E_BUFFER_TOO_SMALL. */
+LFD_API lfd_status lfd_policy_export_onnx_memory(const lfd_policy* policy, void* buf,
+                                                 size_t capacity, size_t* size_out);
+
 #endif /* LFD_EXPERIMENTAL_API */
 
 #ifdef __cplusplus

@@ -107,7 +107,9 @@ PROTOTYPES = {
     "lfd_dataset_set_env_spec": (_S, [c_handle, _cp]),
     "lfd_dataset_env_spec": (_S, [c_handle, ctypes.c_char_p, _sz, c_size_t_p]),
     "lfd_dataset_boost": (_S, [c_handle, c_handle, c_handle, ctypes.POINTER(BoostOptionsStruct), ctypes.POINTER(BoostResultStruct), PROGRESS_FN, _vp]),
+    "lfd_policy_export_onnx": (_S, [c_handle, _cp]),
+    "lfd_policy_export_onnx_memory": (_S, [c_handle, _vp, _sz, c_size_t_p]),
 }
 
 # Calls of the header's experimental section (not frozen; see lfd.h).
-EXPERIMENTAL = {"lfd_dataset_set_env_spec", "lfd_dataset_env_spec", "lfd_dataset_boost"}
+EXPERIMENTAL = {"lfd_dataset_set_env_spec", "lfd_dataset_env_spec", "lfd_dataset_boost", "lfd_policy_export_onnx", "lfd_policy_export_onnx_memory"}
