@@ -134,6 +134,15 @@ struct PlotOptions {
 };
 int run_plot(const PlotOptions& options);
 
+// `lfd export POLICY --onnx OUT`: the policy as an ONNX model
+// (lfd_policy_export_onnx; docs/onnx.md).
+struct ExportOptions {
+  std::string policy;
+  std::string onnx;
+  bool force = false;
+};
+int run_export(const ExportOptions& options);
+
 // verbose: also each task's options (lfd_env_describe).
 int run_envs(bool verbose);
 int run_version();

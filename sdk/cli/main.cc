@@ -281,6 +281,19 @@ int run(int argc, char** argv) {
   info->add_option("file", in.file, "file to describe")->required();
   info->add_flag("--json", in.json, "print the summary as JSON");
 
+  ExportOptions ex;
+  CLI::App* export_cmd = app.add_subcommand(
+      "export",
+      "Convert a policy for other runtimes: --onnx writes an ONNX model (opset 13) from raw "
+      "observations 'obs' [N, obs_dim] to the actions lfd would choose, 'action' [N, act_dim], "
+      "with the normalizer, squash, clip or argmax inside; policies that act by a procedure "
+      "(VINS's shooting) are refused (docs/onnx.md)");
+  export_cmd->add_option("policy", ex.policy, "policy file (.lfdp)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  export_cmd->add_option("--onnx", ex.onnx, "output ONNX model (.onnx)")->required();
+  export_cmd->add_flag("--force", ex.force, "overwrite the output if it exists");
+
   CLI::App* envs = app.add_subcommand(
       "envs", "List every environment (built-in and adapter tasks) with dims and variants");
   bool envs_verbose = false;
@@ -312,6 +325,7 @@ int run(int argc, char** argv) {
   if (*train) return run_train(tr);
   if (*eval) return run_eval(ev);
   if (*info) return run_info(in);
+  if (*export_cmd) return run_export(ex);
   if (*envs) return run_envs(envs_verbose);
   if (*version) return run_version();
   return 2;
