@@ -38,6 +38,8 @@ packages=(
   clang-14 libclang-rt-14-dev llvm-14
   # Python binding tests (Debian's /usr/bin/python3)
   python3 python3-numpy
+  # ONNX export tests: the model checker and a runtime lfd did not write (tests/python/test_onnx.py)
+  python3-onnx python3-opencv
 )
 if [[ $bench == 1 ]]; then
   # Benchmarks compare against PyTorch given a fast BLAS; tests and CI never need these.

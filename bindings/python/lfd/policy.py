@@ -47,6 +47,25 @@ class Policy(Handle):
         """The whole .lfdp image as bytes."""
         return N.get_bytes(N.lib.lfd_policy_serialize, self._h)
 
+    def export_onnx(self, path):
+        """Writes the policy as an ONNX model to `path` (atomically, like
+        save); docs/onnx.md. The model has one input "obs" [N, obs_dim] and
+        one output "action" [N, act_dim], both float32, and computes what
+        act_batch returns: the observation normalizer, the network, a
+        Gaussian head's mean, the tanh squash or the clip to the action
+        bounds, and a discrete policy's argmax (as a float) are inside the
+        graph. Opset 13 (IR version 7), operators OpenCV's DNN module reads.
+        Raises LFDError with LFD_E_UNSUPPORTED for a policy that acts by a
+        procedure (VINS's shooting), LFD_E_INVALID_ARGUMENT for an empty
+        path, LFD_E_IO when the file cannot be written (it is then left as
+        it was). Experimental (lfd.h's
+        lfd_policy_export_onnx)."""
+        N.check(N.lib.lfd_policy_export_onnx(self._h, N.encode(os.fspath(path), "path")))
+
+    def export_onnx_bytes(self):
+        """The ONNX model of export_onnx as bytes (nothing is written)."""
+        return N.get_bytes(N.lib.lfd_policy_export_onnx_memory, self._h)
+
     def act(self, obs):
         """The action for one observation (act_dim values; for a discrete
         policy one value holding the index)."""
