@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#define LFD_EXPERIMENTAL_API  // lfd_policy_export_onnx*
 #include "lfd/lfd.h"
 
 namespace {
@@ -157,6 +158,20 @@ TEST(OomInjection, LearnerPolicyAndEvaluationCalls) {
   g_total += oom_loop("lfd_policy_act", [&] { return lfd_policy_act(q, obs, a1); });
   ASSERT_EQ(lfd_policy_act(p, obs, a2), LFD_OK);
   EXPECT_EQ(a1[0], a2[0]);
+  size_t onnx_size = 0;
+  ASSERT_EQ(lfd_policy_export_onnx_memory(q, nullptr, 0, &onnx_size), LFD_OK);
+  std::vector<unsigned char> onnx(onnx_size);
+  g_total += oom_loop("lfd_policy_export_onnx_memory", [&] {
+    return lfd_policy_export_onnx_memory(q, onnx.data(), onnx.size(), &onnx_size);
+  });
+  char onnx_dir[] = "/tmp/lfd_oom_onnx_XXXXXX";
+  ASSERT_NE(mkdtemp(onnx_dir), nullptr);
+  const std::string onnx_path = std::string(onnx_dir) + "/p.onnx";
+  g_total += oom_loop("lfd_policy_export_onnx", [&] {
+    return lfd_policy_export_onnx(q, onnx_path.c_str());
+  });
+  std::remove(onnx_path.c_str());
+  rmdir(onnx_dir);
   lfd_eval_options eo;
   ASSERT_EQ(lfd_eval_options_init(&eo, sizeof eo), LFD_OK);
   eo.episodes = 2;
