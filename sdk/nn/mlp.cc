@@ -11,7 +11,6 @@
 namespace lfd::nn {
 namespace {
 
-constexpr float kLnEps = 1e-5f;
 using RowMajorMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 float init_gain(Activation a) {
@@ -48,7 +47,7 @@ void layer_norm_forward(Z& z, const Eigen::Map<const Vector>& gain,
     auto c = z.col(j);
     const float mu = c.sum() * inv_n;
     c.array() -= mu;
-    const float r = 1.0f / std::sqrt(c.squaredNorm() * inv_n + kLnEps);
+    const float r = 1.0f / std::sqrt(c.squaredNorm() * inv_n + kLayerNormEps);
     c *= r;
     if (zhat) Eigen::Map<Vector>(zhat + j * z.rows(), z.rows()) = c;
     if (rstd) (*rstd)(j) = r;
@@ -302,7 +301,7 @@ void Mlp::infer(const float* x, float* y, float* scratch) const {
       const float inv_n = 1.0f / static_cast<float>(l.out);
       const float mu = o.sum() * inv_n;
       o.array() -= mu;
-      const float r = 1.0f / std::sqrt(o.squaredNorm() * inv_n + kLnEps);
+      const float r = 1.0f / std::sqrt(o.squaredNorm() * inv_n + kLayerNormEps);
       o = (r * o).cwiseProduct(Eigen::Map<const Vector>(params_.data() + l.gain, l.out)) +
           Eigen::Map<const Vector>(params_.data() + l.beta, l.out);
     }

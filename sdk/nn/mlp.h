@@ -45,6 +45,9 @@ enum class MlpInit { kOrthogonal, kFanInUniform };
 // host allocate and initialize gigabytes.
 constexpr uint64_t kMaxMlpParameters = uint64_t{1} << 26;
 
+// The epsilon of layer normalization: zhat = (z - mean) / sqrt(var + eps).
+constexpr float kLayerNormEps = 1e-5f;
+
 struct MlpSpec {
   uint32_t input_dim = 0;
   std::vector<uint32_t> hidden;                          // widths of hidden layers

@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "data/atomic_file.h"
 #include "data/protobuf_wire.h"
+#include "nn/mlp.h"
 
 namespace lfd {
 namespace {
@@ -60,8 +61,8 @@ class GraphBuilder {
  public:
   // Float initializers: a tensor of shape `dims` holding n values, a vector,
   // a scalar (rank 0). Each returns the initializer's name.
-  std::string constant(const std::string& hint, const std::vector<int64_t>& dims,
-                       const float* data, size_t n) {
+  std::string constant(const std::string& hint, const std::vector<int64_t>& dims, const float* data,
+                       size_t n) {
     std::vector<uint8_t> raw;
     raw.reserve(4 * n);
     for (size_t i = 0; i < n; ++i) append_float32_le(raw, data[i]);
@@ -75,7 +76,8 @@ class GraphBuilder {
   std::string constant_int64(const std::string& hint, const std::vector<int64_t>& v) {
     std::vector<uint8_t> raw;
     for (int64_t x : v)
-      for (int b = 0; b < 8; ++b) raw.push_back(static_cast<uint8_t>(static_cast<uint64_t>(x) >> (8 * b)));
+      for (int b = 0; b < 8; ++b)
+        raw.push_back(static_cast<uint8_t>(static_cast<uint64_t>(x) >> (8 * b)));
     return initializer(hint, {static_cast<int64_t>(v.size())}, kDataInt64, raw);
   }
 
@@ -167,15 +169,16 @@ class GraphBuilder {
 // (x - x) + bound of x's shape.
 
 // Layer norm at opset 13 (LayerNormalization is opset 17), over each row as
-// nn::Mlp does: (z - mean) / sqrt(var + 1e-5) * gain + bias, var the biased
+// nn::Mlp does: (z - mean) / sqrt(var + eps) * gain + bias, var the biased
 // variance.
 std::string layer_norm(GraphBuilder& g, const std::string& z, const LayerData& l) {
-  constexpr float kLnEps = 1e-5f;  // nn::Mlp's
-  const std::vector<float> average(static_cast<size_t>(l.out) * l.out, 1.0f / static_cast<float>(l.out));
+  const std::vector<float> average(static_cast<size_t>(l.out) * l.out,
+                                   1.0f / static_cast<float>(l.out));
   const std::string avg = g.constant("ln_average", {l.out, l.out}, average.data(), average.size());
   const std::string centered = g.node("Sub", {z, g.node("MatMul", {z, avg})});
   const std::string var = g.node("MatMul", {g.node("Mul", {centered, centered}), avg});
-  const std::string sd = g.node("Sqrt", {g.node("Add", {var, g.scalar("ln_eps", kLnEps)})});
+  const std::string sd =
+      g.node("Sqrt", {g.node("Add", {var, g.scalar("ln_eps", nn::kLayerNormEps)})});
   const std::string normed = g.node("Div", {centered, sd});
   const std::string scaled = g.node("Mul", {normed, g.constant("ln_gain", l.ln_gain)});
   return g.node("Add", {scaled, g.constant("ln_bias", l.ln_bias)});
@@ -193,14 +196,19 @@ std::string clip(GraphBuilder& g, const std::string& x, const std::string& low,
 std::string network(GraphBuilder& g, std::string x, const NetworkData& net) {
   for (const LayerData& l : net.layers) {
     // NetworkData's W is row-major out x in: Gemm's B with transB = 1.
-    const std::string w = g.constant(net.name + "_w", {l.out, l.in}, l.weight.data(),
-                                     l.weight.size());
+    const std::string w =
+        g.constant(net.name + "_w", {l.out, l.in}, l.weight.data(), l.weight.size());
     x = g.node("Gemm", {x, w, g.constant(net.name + "_b", l.bias)}, {attr_int("transB", 1)});
     if (l.layer_norm) x = layer_norm(g, x, l);
     switch (l.activation) {
-      case Activation::kIdentity: break;
-      case Activation::kTanh: x = g.node("Tanh", {x}); break;
-      case Activation::kRelu: x = g.node("Relu", {x}); break;
+      case Activation::kIdentity:
+        break;
+      case Activation::kTanh:
+        x = g.node("Tanh", {x});
+        break;
+      case Activation::kRelu:
+        x = g.node("Relu", {x});
+        break;
     }
   }
   return x;
@@ -223,10 +231,17 @@ std::string procedure_refusal(const PolicySnapshot& snap) {
 std::string describe(const PolicySnapshot& snap) {
   const char* head = "deterministic";
   switch (snap.head) {
-    case HeadKind::kDeterministic: break;
-    case HeadKind::kGaussian: head = "gaussian mean"; break;
-    case HeadKind::kGaussianStateStd: head = "gaussian mean (state-dependent std)"; break;
-    case HeadKind::kCategorical: head = "categorical argmax"; break;
+    case HeadKind::kDeterministic:
+      break;
+    case HeadKind::kGaussian:
+      head = "gaussian mean";
+      break;
+    case HeadKind::kGaussianStateStd:
+      head = "gaussian mean (state-dependent std)";
+      break;
+    case HeadKind::kCategorical:
+      head = "categorical argmax";
+      break;
   }
   return strformat("lfd policy '%s': obs [N, %u] -> action [N, %u]; %s, %s head%s%s",
                    snap.algorithm.c_str(), snap.obs_dim, snap.act_space.dim,
@@ -239,7 +254,8 @@ std::string describe(const PolicySnapshot& snap) {
 
 std::vector<uint8_t> policy_to_onnx(const PolicySnapshot& snap) {
   snap.validate();
-  if (snap.act_kind == LFD_ACT_PROCEDURE) fail(LFD_E_UNSUPPORTED, "%s", procedure_refusal(snap).c_str());
+  if (snap.act_kind == LFD_ACT_PROCEDURE)
+    fail(LFD_E_UNSUPPORTED, "%s", procedure_refusal(snap).c_str());
   const ActionSpace& as = snap.act_space;
   const int64_t act_dim = as.dim;
   GraphBuilder g;
@@ -266,9 +282,9 @@ std::vector<uint8_t> policy_to_onnx(const PolicySnapshot& snap) {
       return low_name;
     };
     if (snap.head == HeadKind::kGaussianStateStd)  // [mean, log_std]: the mean
-      x = g.node("Slice", {x, g.constant_int64("mean_start", {0}),
-                           g.constant_int64("mean_end", {act_dim}),
-                           g.constant_int64("mean_axis", {1})});
+      x = g.node("Slice",
+                 {x, g.constant_int64("mean_start", {0}), g.constant_int64("mean_end", {act_dim}),
+                  g.constant_int64("mean_axis", {1})});
     if (snap.squash == Squash::kTanh) {
       // low + (tanh(m) + 1) * (0.5 * (high - low)): the same float operations
       // as the runtime's low + 0.5 * (tanh(m) + 1) * (high - low), since
@@ -284,13 +300,13 @@ std::vector<uint8_t> policy_to_onnx(const PolicySnapshot& snap) {
     }
   }
 
-  ProtoWriter graph = g.encode(kOnnxInputName, snap.obs_dim, kOnnxOutputName, act_dim,
-                               describe(snap));
+  ProtoWriter graph =
+      g.encode(kOnnxInputName, snap.obs_dim, kOnnxOutputName, act_dim, describe(snap));
   ProtoWriter model, opset;
   model.int64(kModelIrVersion, kOnnxIrVersion);
   model.string(kModelProducerName, "lfd");
-  model.string(kModelProducerVersion, strformat("%d.%d.%d", LFD_VERSION_MAJOR,
-                                                    LFD_VERSION_MINOR, LFD_VERSION_PATCH));
+  model.string(kModelProducerVersion,
+               strformat("%d.%d.%d", LFD_VERSION_MAJOR, LFD_VERSION_MINOR, LFD_VERSION_PATCH));
   model.string(kModelDocString, describe(snap));
   model.message(kModelGraph, graph);
   opset.string(kOpsetDomain, "");
