@@ -13,9 +13,10 @@ int run_export(const ExportOptions& o) {
   Policy policy = load_policy(o.policy);
   const struct lfd_policy_info info = policy_info(policy.get());
   check(lfd_policy_export_onnx(policy.get(), o.onnx.c_str()));
-  std::printf("exported %s (%s) to %s: ONNX opset 13, input 'obs' [N, %u] float32, output "
-              "'action' [N, %u] float32\n",
-              o.policy.c_str(), info.algorithm, o.onnx.c_str(), info.obs_dim, info.act_dim);
+  std::printf(
+      "exported %s (%s) to %s: ONNX opset 13, input 'obs' [N, %u] float32, output "
+      "'action' [N, %u] float32\n",
+      o.policy.c_str(), info.algorithm, o.onnx.c_str(), info.obs_dim, info.act_dim);
   return 0;
 }
 

@@ -88,9 +88,11 @@ TEST(PolicyExportOnnx, VinsShootingPolicyIsRefusedNamingItsKind) {
   ASSERT_NE(demos, nullptr) << lfd_last_error();
   lfd_config* cfg = nullptr;
   ASSERT_LFD_OK(lfd_config_create(&cfg));
-  for (const auto& kv : std::vector<std::pair<const char*, const char*>>{
-           {"value_hidden", "8"}, {"model_hidden", "8"}, {"steps", "20"}, {"bc_steps", "20"},
-           {"k", "4"}})
+  for (const auto& kv : std::vector<std::pair<const char*, const char*>>{{"value_hidden", "8"},
+                                                                         {"model_hidden", "8"},
+                                                                         {"steps", "20"},
+                                                                         {"bc_steps", "20"},
+                                                                         {"k", "4"}})
     ASSERT_LFD_OK(lfd_config_set(cfg, kv.first, kv.second));
   lfd_learner* learner = nullptr;
   ASSERT_LFD_OK(lfd_learner_create("vins", cfg, &learner));

@@ -52,8 +52,7 @@ TEST(ProtobufWire, FieldsCarryTheirTagAndWireType) {
 TEST(ProtobufWire, NegativeInt64IsTenBytesOfTwosComplement) {
   ProtoWriter w;
   w.int64(1, -1);
-  EXPECT_EQ(w.buffer(),
-            (Bytes{0x08, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x01}));
+  EXPECT_EQ(w.buffer(), (Bytes{0x08, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x01}));
 }
 
 TEST(ProtobufWire, EmptyAndLongBytesHaveTheirLengthPrefix) {

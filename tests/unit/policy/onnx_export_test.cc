@@ -109,7 +109,7 @@ PolicySnapshot snapshot(HeadKind head, Squash squash, ActionSpace as, bool layer
   spec.input_dim = 3;
   spec.hidden = {5};
   spec.layer_norm = layer_norm;
-  spec.output_dim = head == HeadKind::kCategorical      ? as.n
+  spec.output_dim = head == HeadKind::kCategorical        ? as.n
                     : head == HeadKind::kGaussianStateStd ? 2 * as.dim
                                                           : as.dim;
   s.networks.push_back(nn::Mlp(spec, rng).to_data("pi"));
@@ -121,8 +121,8 @@ PolicySnapshot snapshot(HeadKind head, Squash squash, ActionSpace as, bool layer
 }
 
 PolicySnapshot vins_snapshot() {
-  PolicySnapshot s = snapshot(HeadKind::kDeterministic, Squash::kNone,
-                              ActionSpace::box(2, {-1, -1}, {1, 1}));
+  PolicySnapshot s =
+      snapshot(HeadKind::kDeterministic, Squash::kNone, ActionSpace::box(2, {-1, -1}, {1, 1}));
   s.algorithm = "vins";
   s.act_kind = LFD_ACT_PROCEDURE;
   s.procedure = "vins_shoot";
@@ -158,15 +158,15 @@ TEST(OnnxExport, ModelHeaderNamesTheOpsetAndTheProducer) {
 }
 
 TEST(OnnxExport, InputAndOutputAreFloatBatchesWithASymbolicN) {
-  const std::string g = graph_of(
-      model_bytes(snapshot(HeadKind::kDeterministic, Squash::kNone, ActionSpace::box(2))));
+  const std::string g =
+      graph_of(model_bytes(snapshot(HeadKind::kDeterministic, Squash::kNone, ActionSpace::box(2))));
   const std::string in = one(g, 11), out = one(g, 12);
   EXPECT_EQ(one(in, 1), "obs");
   EXPECT_EQ(one(out, 1), "action");
   for (const auto& [vi, width] : {std::make_pair(in, 3u), std::make_pair(out, 2u)}) {
     const std::string tensor = one(one(vi, 2), 1);  // TypeProto.tensor_type
-    EXPECT_EQ(value(tensor, 1), 1u);                 // elem_type FLOAT
-    const auto dims = strings(one(tensor, 2), 1);    // shape.dim
+    EXPECT_EQ(value(tensor, 1), 1u);                // elem_type FLOAT
+    const auto dims = strings(one(tensor, 2), 1);   // shape.dim
     ASSERT_EQ(dims.size(), 2u);
     EXPECT_EQ(one(dims[0], 2), "N");  // dim_param
     EXPECT_EQ(value(dims[1], 1), width);
@@ -188,30 +188,29 @@ void expect_well_formed(const std::string& g) {
 }
 
 TEST(OnnxExport, NormalizerNetworkTanhSquashAndClipAreNodes) {
-  PolicySnapshot s = snapshot(HeadKind::kGaussian, Squash::kTanh,
-                              ActionSpace::box(2, {-2, 0}, {2, 10}));
+  PolicySnapshot s =
+      snapshot(HeadKind::kGaussian, Squash::kTanh, ActionSpace::box(2, {-2, 0}, {2, 10}));
   s.obs_shift = {1, 2, 3};
   s.obs_scale = {0.5f, 1, 2};
   const std::string g = graph_of(model_bytes(s));
   expect_well_formed(g);
   const std::vector<std::string> want = {
-      "Sub", "Mul", "Sub", "Add", "Max", "Add", "Min",  // normalize and clip to +-obs_clip
-      "Gemm", "Tanh", "Gemm",                          // pi: 3 -> 5 (tanh) -> 2
-      "Tanh", "Add", "Mul", "Add",                     // squash into the bounds
-      "Sub", "Add", "Max", "Add", "Min"};              // clip to the bounds
+      "Sub",  "Mul",  "Sub",  "Add", "Max", "Add", "Min",  // normalize and clip to +-obs_clip
+      "Gemm", "Tanh", "Gemm",                              // pi: 3 -> 5 (tanh) -> 2
+      "Tanh", "Add",  "Mul",  "Add",                       // squash into the bounds
+      "Sub",  "Add",  "Max",  "Add", "Min"};               // clip to the bounds
   EXPECT_EQ(op_types(g), want);
 }
 
 TEST(OnnxExport, UnboundedDeterministicPolicyIsTheNetworkAlone) {
-  const std::string g = graph_of(
-      model_bytes(snapshot(HeadKind::kDeterministic, Squash::kNone, ActionSpace::box(2))));
+  const std::string g =
+      graph_of(model_bytes(snapshot(HeadKind::kDeterministic, Squash::kNone, ActionSpace::box(2))));
   expect_well_formed(g);
   EXPECT_EQ(op_types(g), (std::vector<std::string>{"Gemm", "Tanh", "Gemm"}));
 }
 
 TEST(OnnxExport, GemmWeightsAreTheNetworksRowMajorWeights) {
-  const PolicySnapshot s =
-      snapshot(HeadKind::kDeterministic, Squash::kNone, ActionSpace::box(2));
+  const PolicySnapshot s = snapshot(HeadKind::kDeterministic, Squash::kNone, ActionSpace::box(2));
   const std::string g = graph_of(model_bytes(s));
   const LayerData& l0 = s.networks[0].layers[0];
   const std::string first_gemm = strings(g, 1)[0];
@@ -238,18 +237,18 @@ TEST(OnnxExport, GemmWeightsAreTheNetworksRowMajorWeights) {
 }
 
 TEST(OnnxExport, StateStdHeadKeepsTheMeanAndLayerNormIsSpelledOut) {
-  const std::string g = graph_of(model_bytes(snapshot(
-      HeadKind::kGaussianStateStd, Squash::kNone, ActionSpace::box(2), /*layer_norm=*/true)));
+  const std::string g = graph_of(model_bytes(snapshot(HeadKind::kGaussianStateStd, Squash::kNone,
+                                                      ActionSpace::box(2), /*layer_norm=*/true)));
   expect_well_formed(g);
-  const std::vector<std::string> want = {
-      "Gemm", "MatMul", "Sub", "Mul", "MatMul", "Add", "Sqrt", "Div", "Mul", "Add",  // LN
-      "Tanh", "Gemm", "Slice"};
+  const std::vector<std::string> want = {"Gemm", "MatMul", "Sub",  "Mul", "MatMul",
+                                         "Add",  "Sqrt",   "Div",  "Mul", "Add",  // LN
+                                         "Tanh", "Gemm",   "Slice"};
   EXPECT_EQ(op_types(g), want);
 }
 
 TEST(OnnxExport, CategoricalPolicyEndsInArgmaxCastToFloat) {
-  const std::string g = graph_of(model_bytes(
-      snapshot(HeadKind::kCategorical, Squash::kNone, ActionSpace::discrete(4))));
+  const std::string g = graph_of(
+      model_bytes(snapshot(HeadKind::kCategorical, Squash::kNone, ActionSpace::discrete(4))));
   expect_well_formed(g);
   EXPECT_EQ(op_types(g), (std::vector<std::string>{"Gemm", "Tanh", "Gemm", "ArgMax", "Cast"}));
   const std::string out_dims = one(one(one(one(g, 12), 2), 1), 2);
@@ -257,8 +256,8 @@ TEST(OnnxExport, CategoricalPolicyEndsInArgmaxCastToFloat) {
 }
 
 TEST(OnnxExport, ExportIsDeterministic) {
-  const PolicySnapshot s = snapshot(HeadKind::kGaussian, Squash::kTanh,
-                                    ActionSpace::box(2, {-1, -1}, {1, 1}), true);
+  const PolicySnapshot s =
+      snapshot(HeadKind::kGaussian, Squash::kTanh, ActionSpace::box(2, {-1, -1}, {1, 1}), true);
   EXPECT_EQ(policy_to_onnx(s), policy_to_onnx(s));
 }
 
@@ -321,8 +320,7 @@ TEST(OnnxExport, SaveWritesTheModelAndARefusalWritesNothing) {
 TEST(OnnxExport, UnwritablePathIsAnIoErrorNamingIt) {
   const std::string path = temp_path("no_such_dir") + "/model.onnx";
   try {
-    save_policy_onnx(snapshot(HeadKind::kDeterministic, Squash::kNone, ActionSpace::box(2)),
-                     path);
+    save_policy_onnx(snapshot(HeadKind::kDeterministic, Squash::kNone, ActionSpace::box(2)), path);
     FAIL() << "wrote into a missing directory";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), LFD_E_IO);
