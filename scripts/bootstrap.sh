@@ -42,6 +42,8 @@ packages=(
   python3 python3-numpy
   # interop tests write files in each project's layout with h5py
   python3-h5py
+  # ONNX export tests: the model checker and a runtime lfd did not write (tests/python/test_onnx.py)
+  python3-onnx python3-opencv
 )
 if [[ $bench == 1 ]]; then
   # Benchmarks compare against PyTorch given a fast BLAS; tests and CI never need these.
