@@ -106,18 +106,18 @@ int run_boost(const BoostCliOptions& options);
 // `lfd demos import IN... -o OUT.lfdd` and `lfd demos export IN.lfdd --format
 // F -o OUT`: other ecosystems' files (lfd_dataset_import / _export,
 // liblfd_interop; docs/interop.md).
-struct ImportCliOptions {
+struct DemosImportOptions {
   std::vector<std::string> inputs;
   std::string out, format = "auto", levels_from_mask, obs_keys;
   int32_t level = 0;
   bool force = false;
 };
-int run_import(const ImportCliOptions& options);
-struct ExportCliOptions {
+int run_demos_import(const DemosImportOptions& options);
+struct DemosExportOptions {
   std::string file, format, out;
   bool force = false;
 };
-int run_export(const ExportCliOptions& options);
+int run_demos_export(const DemosExportOptions& options);
 // The LFD_FORMAT_* of a name ("auto", "minari", "d4rl", "robomimic", "npz", "csv").
 uint32_t format_code(const std::string& name);
 

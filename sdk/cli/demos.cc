@@ -411,7 +411,7 @@ uint32_t format_code(const std::string& name) {
   return static_cast<uint32_t>(it - kNames.begin());
 }
 
-int run_import(const ImportCliOptions& o) {
+int run_demos_import(const DemosImportOptions& o) {
   check_can_write(o.out, o.force);
   std::vector<const char*> paths;
   for (const std::string& p : o.inputs) paths.push_back(p.c_str());
@@ -435,7 +435,7 @@ int run_import(const ImportCliOptions& o) {
   return 0;
 }
 
-int run_export(const ExportCliOptions& o) {
+int run_demos_export(const DemosExportOptions& o) {
   const uint32_t format = format_code(o.format);
   if (o.force) {
     // --force replaces a file (a directory stays refused: export never deletes one).

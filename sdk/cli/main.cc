@@ -198,7 +198,7 @@ int run(int argc, char** argv) {
   boost->add_option("-o,--out", bo.out, "output dataset (.lfdd)")->required();
   boost->add_flag("--force", bo.force, "overwrite the output if it exists");
 
-  ImportCliOptions im;
+  DemosImportOptions im;
   CLI::App* import = demos->add_subcommand(
       "import", "Read Minari, D4RL, robomimic, NPZ or CSV demonstrations into an .lfdd "
       "(several files: level i for the i-th; docs/interop.md)");
@@ -221,15 +221,18 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(-1, 1000));
   import->add_flag("--force", im.force, "overwrite the output if it exists");
 
-  ExportCliOptions ex;
-  CLI::App* exp = demos->add_subcommand(
+  DemosExportOptions dx;
+  CLI::App* demos_export = demos->add_subcommand(
       "export", "Write an .lfdd as Minari, D4RL, NPZ or CSV (docs/interop.md)");
-  exp->add_option("file", ex.file, "dataset (.lfdd)")->required()->check(CLI::ExistingFile);
-  exp->add_option("--format", ex.format, "output format")
+  demos_export->add_option("file", dx.file, "dataset (.lfdd)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  demos_export->add_option("--format", dx.format, "output format")
       ->required()
       ->check(CLI::IsMember({"minari", "d4rl", "npz", "csv"}));
-  exp->add_option("-o,--out", ex.out, "output file (Minari: a new directory)")->required();
-  exp->add_flag("--force", ex.force, "overwrite an output file if it exists");
+  demos_export->add_option("-o,--out", dx.out, "output file (Minari: a new directory)")
+      ->required();
+  demos_export->add_flag("--force", dx.force, "overwrite an output file if it exists");
 
   CLI::App* expert = app.add_subcommand("expert", "Expert demonstrators (PPO snapshots)");
   expert->require_subcommand(1);
@@ -352,8 +355,8 @@ int run(int argc, char** argv) {
   if (*generate) return run_generate(gen);
   if (*stats) return run_stats(st);
   if (*boost) return run_boost(bo);
-  if (*import) return run_import(im);
-  if (*exp) return run_export(ex);
+  if (*import) return run_demos_import(im);
+  if (*demos_export) return run_demos_export(dx);
   if (*expert_train) return run_expert_train(et);
   if (*expert_list) return run_expert_list(expert_list_dir);
   if (*plot) return run_plot(pl);
