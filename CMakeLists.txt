@@ -41,6 +41,11 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   list(APPEND LFD_WARNINGS -Wno-maybe-uninitialized -Wno-array-bounds -Wno-stringop-overflow)
 endif()
 
+# No path of the checkout or the build tree in any binary (debug info, __FILE__):
+# an installed, moved lfd carries none (tests/install checks). The build tree's
+# own map comes last, so it wins for files under it.
+add_compile_options(-ffile-prefix-map=${CMAKE_SOURCE_DIR}/= -ffile-prefix-map=${CMAKE_BINARY_DIR}/=)
+
 if(LFD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
@@ -158,11 +163,11 @@ set_target_properties(lfd_cli PROPERTIES OUTPUT_NAME lfd
   BUILD_RPATH "${CMAKE_BINARY_DIR}/lib" INSTALL_RPATH "$ORIGIN/../lib")
 target_link_libraries(lfd_cli PRIVATE lfd)
 target_compile_options(lfd_cli PRIVATE ${LFD_WARNINGS})
-# Committed expert snapshots (experts/): found in the source tree by a build
-# tree's lfd, in share/lfd/experts once installed.
-target_compile_definitions(lfd_cli PRIVATE
-  LFD_CLI_SOURCE_EXPERTS_DIR="${CMAKE_SOURCE_DIR}/experts"
-  LFD_CLI_INSTALLED_EXPERTS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/lfd/experts")
+# Committed expert snapshots (experts/): the CLI looks in ../share/lfd/experts
+# beside its own executable, in an install and in the build tree alike (here
+# a link to the checkout's experts/), so no path is compiled in.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/lfd)
+file(CREATE_LINK ${CMAKE_SOURCE_DIR}/experts ${CMAKE_BINARY_DIR}/share/lfd/experts SYMBOLIC)
 
 if(LFD_BUILD_ADAPTERS AND EXISTS ${CMAKE_SOURCE_DIR}/adapters/CMakeLists.txt)
   add_subdirectory(adapters)
@@ -178,7 +183,27 @@ if(LFD_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-install(TARGETS lfd lfd_runtime lfd_cli)
+# ---- Install: libraries, CLI, headers, experts, and the CMake package and
+# pkg-config files, all relocatable (paths relative to where they are).
+target_include_directories(lfd PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(lfd_runtime PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(lfd_runtime PROPERTIES EXPORT_NAME runtime)
+install(TARGETS lfd lfd_runtime EXPORT lfdTargets)
+install(TARGETS lfd_cli)
+set(LFD_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/lfd)
+install(EXPORT lfdTargets NAMESPACE lfd:: DESTINATION ${LFD_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/lfdConfig.cmake.in ${CMAKE_BINARY_DIR}/lfdConfig.cmake
+  INSTALL_DESTINATION ${LFD_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/lfdConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/lfdConfig.cmake ${CMAKE_BINARY_DIR}/lfdConfigVersion.cmake
+  DESTINATION ${LFD_CMAKE_DIR})
+file(RELATIVE_PATH LFD_PC_UP "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+configure_file(cmake/lfd.pc.in ${CMAKE_BINARY_DIR}/lfd.pc @ONLY)
+configure_file(cmake/lfd-runtime.pc.in ${CMAKE_BINARY_DIR}/lfd-runtime.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/lfd.pc ${CMAKE_BINARY_DIR}/lfd-runtime.pc
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(DIRECTORY experts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lfd/experts
   FILES_MATCHING PATTERN "*.lfdp")
 install(DIRECTORY include/lfd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -30,7 +30,14 @@ function(lfd_adapter_library prefix)
     BUILD_RPATH "${CMAKE_BINARY_DIR}/lib" INSTALL_RPATH "$ORIGIN"
     LINK_DEPENDS ${map})
   target_link_options(lfd_${prefix} PRIVATE -Wl,--version-script=${map} -Wl,--no-undefined)
-  install(TARGETS lfd_${prefix})
+  # lfd::<prefix> of the CMake package (component <prefix>): its header is
+  # lfd/lfd_<prefix>.h, its calls need liblfd.
+  target_include_directories(lfd_${prefix} INTERFACE
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(lfd_${prefix} INTERFACE lfd)
+  set_target_properties(lfd_${prefix} PROPERTIES EXPORT_NAME ${prefix})
+  install(TARGETS lfd_${prefix} EXPORT lfd_${prefix}Targets)
+  install(EXPORT lfd_${prefix}Targets NAMESPACE lfd:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lfd)
 endfunction()
 
 find_package(mujoco 2.2 QUIET CONFIG)

@@ -93,6 +93,25 @@ add_test(NAME layout.rules_self_test
   COMMAND ${LFD_LAYOUT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.py --self-test)
 set_tests_properties(layout.rules layout.rules_self_test PROPERTIES LABELS layout)
 
+# The installed package, moved: find_package and pkg-config consumers build and
+# run, no build or checkout path is compiled into an installed binary, the CLI
+# finds its experts (tests/install). Not in sanitized builds, whose libraries
+# need the sanitizer runtimes in every consumer.
+if(NOT LFD_SANITIZE)
+  find_program(LFD_PKG_CONFIG pkg-config REQUIRED)
+  add_test(NAME install.relocated_package
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/relocated_install_test.sh
+            ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(install.relocated_package PROPERTIES LABELS install TIMEOUT 300)
+  # The Python wheel (scripts/build_wheel.sh from this tree) in a new venv.
+  add_test(NAME install.python_wheel
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/wheel_test.sh ${CMAKE_SOURCE_DIR}
+            ${CMAKE_BINARY_DIR})
+  set_tests_properties(install.python_wheel PROPERTIES LABELS install TIMEOUT 300
+    RESOURCE_LOCK lfd_install)
+  set_tests_properties(install.relocated_package PROPERTIES RESOURCE_LOCK lfd_install)
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/abi/CMakeLists.txt)
   add_subdirectory(abi)
 endif()

@@ -1,5 +1,7 @@
 #include "experts.h"
 
+#include <unistd.h>
+
 #include <cstdlib>
 
 #include "table.h"
@@ -10,9 +12,17 @@ std::string default_experts_dir() {
   if (const char* env = std::getenv("LFD_EXPERTS_DIR"); env != nullptr && *env != '\0') {
     return env;
   }
-  const std::string source = LFD_CLI_SOURCE_EXPERTS_DIR;
-  if (file_exists(source)) return source;
-  return LFD_CLI_INSTALLED_EXPERTS_DIR;
+  // Relative to this executable, so a moved install keeps its experts: an
+  // install has bin/lfd and share/lfd/experts; a build tree has bin/lfd and
+  // share/lfd/experts too (a link the build makes to the checkout's experts/).
+  // No path of the build or the checkout is compiled in.
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) return "share/lfd/experts";
+  std::string exe(self, static_cast<size_t>(n));
+  const size_t slash = exe.rfind('/');
+  const std::string bin = slash == std::string::npos ? "." : exe.substr(0, slash);
+  return bin + "/../share/lfd/experts";
 }
 
 std::string expert_file_name(const std::string& env_spec, uint64_t at_steps) {
