@@ -42,6 +42,8 @@ packages=(
   python3 python3-numpy
   # interop tests write files in each project's layout with h5py
   python3-h5py
+  # the wheel test (scripts/build_wheel.sh into a fresh venv, no package index)
+  python3-venv python3-pip python3-setuptools python3-wheel
   # ONNX export tests: the model checker and a runtime lfd did not write (tests/python/test_onnx.py)
   python3-onnx python3-opencv
 )
