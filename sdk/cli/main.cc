@@ -3,7 +3,10 @@
 //
 // Exit status: 0 success, 1 an lfd call failed ("lfd: error: LFD_E_...:
 // message" on stderr), 2 the command line is wrong.
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
@@ -16,6 +19,36 @@
 
 namespace lfd::cli {
 namespace {
+
+// A whole number of at least `min`, refused with a readable range (CLI11's
+// PositiveNumber prints its upper bound, DBL_MAX, in 309 digits).
+CLI::Validator whole_at_least(long long min) {
+  return CLI::Validator(
+      [min](std::string& value) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long long v = std::strtoll(value.c_str(), &end, 10);
+        if (value.empty() || end != value.c_str() + value.size() || errno != 0 || v < min)
+          return "'" + value + "' is not a whole number >= " + std::to_string(min);
+        return std::string();
+      },
+      "INT>=" + std::to_string(min));
+}
+
+// A finite number above `min` (strict) or at least `min`, refused readably.
+CLI::Validator number_from(double min, bool strict) {
+  const std::string what = std::string(strict ? "above " : ">= ") + CLI::detail::to_string(min);
+  return CLI::Validator(
+      [min, strict, what](std::string& value) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(value.c_str(), &end);
+        if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(v) ||
+            (strict ? !(v > min) : !(v >= min)))
+          return "'" + value + "' is not a number " + what;
+        return std::string();
+      },
+      "NUMBER" + std::string(strict ? ">" : ">=") + CLI::detail::to_string(min));
+}
 
 constexpr const char* kSpecHelp =
     "environment spec, e.g. builtin:point_reach or "
@@ -74,15 +107,15 @@ int run(int argc, char** argv) {
       ->add_option("--episodes", qs.episodes,
                    "expert-level demonstrations (levels 1 and 2 get 5x and 10x as many)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(whole_at_least(1));
   quickstart
       ->add_option("--eval-episodes", qs.eval_episodes,
                    "episodes for the expert and the learned policy")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(whole_at_least(1));
   quickstart->add_option("--noise", qs.noise_good, "expert noise of quality level 0")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(number_from(0, false));
   quickstart
       ->add_option("--eps1", qs.eps1, "probability of a random action per step, quality level 1")
       ->capture_default_str()
@@ -108,13 +141,13 @@ int run(int argc, char** argv) {
   record
       ->add_option("--episodes", rec.episodes, "episodes to record (kept, with --only-successful)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(whole_at_least(1));
   record
       ->add_option("--noise", rec.noise,
                    "box: Gaussian noise std as a fraction of half the action range; "
                    "discrete: probability of a random action")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(number_from(0, false));
   record
       ->add_option("--level", rec.level,
                    "quality level stored with the episodes (0 = best, -1 = unknown)")
@@ -194,7 +227,7 @@ int run(int argc, char** argv) {
   boost->add_option("--seed", bo.seed, "reset seed of the first rollout")->capture_default_str();
   boost->add_option("--cell", bo.cell, "key grid in observation units")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(number_from(0, true));
   boost->add_option("-o,--out", bo.out, "output dataset (.lfdd)")->required();
   boost->add_flag("--force", bo.force, "overwrite the output if it exists");
 
@@ -252,7 +285,7 @@ int run(int argc, char** argv) {
   expert_train->add_option("--curve", et.curve, "write the learning curve (CSV) here");
   expert_train->add_option("--eval-episodes", et.eval_episodes, "episodes of the final evaluation")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(whole_at_least(1));
   expert_train->add_option("-o,--out", et.out,
                            "output policy (default: the experts folder's file for the task)");
   expert_train->add_flag("--force", et.force, "overwrite existing output files");
@@ -286,8 +319,11 @@ int run(int argc, char** argv) {
   train->add_option("--config", tr.config, "learner setting key=value; repeat for several");
   train
       ->add_option("--steps", tr.steps,
-                   "training budget: gradient steps offline, env steps online (0 = default)")
-      ->capture_default_str();
+                   "training budget: gradient steps offline, env steps online; sets the "
+                   "learner's `steps` key, so every schedule ends with it (0 = the learner's "
+                   "default)")
+      ->capture_default_str()
+      ->check(whole_at_least(0));
   train->add_option("--env", tr.env,
                     std::string(kSpecHelp) +
                         "; online learners train in it, and the policy is "
@@ -308,7 +344,7 @@ int run(int argc, char** argv) {
   eval->add_option("--env", ev.env, kSpecHelp)->required();
   eval->add_option("--episodes", ev.episodes, "episodes to run")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(whole_at_least(1));
   eval->add_option("--seed", ev.seed, "episode i is reset with seed + i")->capture_default_str();
   eval->add_flag("--json", ev.json, "print the result as JSON");
 

@@ -25,7 +25,18 @@ int run_train(const TrainOptions& o) {
 
   Learner learner;
   if (o.resume.empty()) {
-    Config cfg = make_config(o.config);
+    // --steps is the whole budget: it becomes the learner's `steps` key, so
+    // every schedule that ends there (learning-rate decay, KL annealing,
+    // tolerance schedules) ends with it, over the learner's own default.
+    std::vector<std::string> items = o.config;
+    if (o.steps > 0) {
+      for (const std::string& item : items)
+        if (item.rfind("steps=", 0) == 0 && item != "steps=" + std::to_string(o.steps))
+          throw UsageError("--steps " + std::to_string(o.steps) + " and --config " + item +
+                           " disagree; give the budget once");
+      items.push_back("steps=" + std::to_string(o.steps));
+    }
+    Config cfg = make_config(items);
     lfd_learner* raw = nullptr;
     check(lfd_learner_create(o.algo.c_str(), cfg.get(), &raw));
     learner.reset(raw);

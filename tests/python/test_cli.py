@@ -40,6 +40,31 @@ class CliTest(CliTestCase):
             self.assertTrue(proc.stderr.startswith("lfd: error:"), proc.stderr)
             self.assertEqual(proc.stdout, "")
 
+    def test_meaningless_numbers_are_usage_errors_with_readable_ranges(self):
+        for args, needle in ((["train", "--algo", "bc", "--steps", "-5", "-o", "p.lfdp"],
+                              "'-5' is not a whole number >= 0"),
+                             (["eval", "--policy", "p", "--env", ENV, "--episodes", "0"],
+                              "'0' is not a whole number >= 1"),
+                             (["demos", "record", "--env", ENV, "--noise", "-1", "-o", "x.lfdd"],
+                              "'-1' is not a number >= 0")):
+            proc = run(*args, cwd=self.dir)
+            self.assertEqual(proc.returncode, 2, "%s: %s" % (args, proc.stderr))
+            self.assertIn(needle, proc.stderr)
+            self.assertLess(len(proc.stderr.splitlines()[0]), 120, proc.stderr)
+
+    def test_steps_is_the_whole_budget_over_the_learners_default(self):
+        # ppo's own `steps` (1,000,000) ends its learning-rate decay; --steps replaces it.
+        policy = self.path("ppo.lfdp")
+        self.assertOk(run("train", "--algo", "ppo", "--env", ENV, "--steps", "2048",
+                          "--config", "steps_per_rollout=512", "-o", policy))
+        meta = json.loads(run("info", "--json", policy).stdout)["metadata"]
+        self.assertIn(";steps=2048;", ";" + meta["config"] + ";")
+        self.assertEqual(meta["train_steps"], "2048")
+        bad = run("train", "--algo", "ppo", "--env", ENV, "--steps", "2048", "--config",
+                  "steps=4096", "-o", self.path("x.lfdp"))
+        self.assertEqual(bad.returncode, 2, bad.stderr)
+        self.assertIn("disagree", bad.stderr)
+
     def test_quickstart_prints_the_table(self):
         # Under the sanitizers (about 30x slower) the same code path runs on a small budget
         # and the table's shape is checked; the outcome of the default run is the release
