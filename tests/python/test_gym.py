@@ -774,7 +774,8 @@ sys.path.insert(0, %(stub)r)
 sys.path.insert(0, %(bindings)r)
 import lfd
 env = lfd.gym.make("builtin:point_reach")
-print(lfd.gym.have_gymnasium(), type(env.action_space).__module__, type(env).__mro__[1].__name__)
+print(lfd.gym.have_gymnasium(), type(env.action_space).__module__,
+      any(c.__module__.split(".")[0] == "gymnasium" for c in type(env).__mro__))
 """
 
 
@@ -802,10 +803,10 @@ class WithGymnasiumTest(unittest.TestCase):
     def test_lfd_no_gymnasium_hides_it(self):
         proc = self.run_script(HIDDEN_SCRIPT, {"LFD_NO_GYMNASIUM": "1"})
         self.assertEqual(proc.returncode, 0, proc.stderr)
-        self.assertEqual(proc.stdout.split(), ["False", "lfd.gym", "object"])
+        self.assertEqual(proc.stdout.split(), ["False", "lfd.gym", "False"])
         proc = self.run_script(HIDDEN_SCRIPT)
         self.assertEqual(proc.returncode, 0, proc.stderr)
-        self.assertEqual(proc.stdout.split(), ["True", "gymnasium.spaces", "GymEnv"])
+        self.assertEqual(proc.stdout.split(), ["True", "gymnasium.spaces", "True"])
 
 
 class ImportTest(unittest.TestCase):

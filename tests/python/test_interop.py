@@ -7,13 +7,12 @@ h5py and numpy are required: without them these tests fail (no skip)."""
 import json
 import os
 import shutil
-import tempfile
 import unittest
 
 import h5py  # noqa: F401  (python3-h5py: a missing dependency fails the module)
 import numpy as np
 
-from _common import lfd, run_cli, CLI
+from _common import lfd, run_cli, CLI, CliTestCase
 
 F32 = np.float32
 
@@ -75,14 +74,8 @@ def snapshot(ds):
                 obs_bounds=tuple(np.asarray(b, F32).tobytes() for b in ds.observation_bounds()))
 
 
-class Tmp(unittest.TestCase):
-    def setUp(self):
-        self.tmp = tempfile.TemporaryDirectory()
-        self.addCleanup(self.tmp.cleanup)
-        self.dir = self.tmp.name
-
-    def path(self, name):
-        return os.path.join(self.dir, name)
+class Tmp(CliTestCase):
+    """A temporary folder (CliTestCase's) and a refusal assertion."""
 
     def assertRefused(self, status, fn, *needles):
         with self.assertRaises(lfd.LFDError) as cm:

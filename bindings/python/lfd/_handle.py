@@ -5,7 +5,18 @@ import ctypes
 from . import _native as N
 
 
-class Handle:
+class ClosesOnExit:
+    """`with obj:` calls obj.close() at the end of the block."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+
+class Handle(ClosesOnExit):
     """Owns an lfd handle: close() (or leaving a `with` block, or garbage
     collection) destroys it exactly once; a closed object raises LFDError
     LFD_E_INVALID_HANDLE when used."""
@@ -31,13 +42,6 @@ class Handle:
         ptr, self._ptr = self._ptr, None
         if ptr is not None:
             N.check(getattr(N.lib, self._destroy_name)(ptr))
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
 
     def __del__(self):
         # At interpreter shutdown module globals may already be gone.

@@ -22,6 +22,7 @@ import math
 import os
 
 from . import _native as N
+from ._handle import ClosesOnExit
 from .env import Env, VecEnv
 
 try:
@@ -444,7 +445,7 @@ def _flags_info(flags):
 
 # ---------------------------------------------------------------- lfd -> Gymnasium
 
-class GymEnv:
+class GymEnv(ClosesOnExit):
     """An lfd env with the Gymnasium API; made by lfd.gym.make(spec, **options).
 
     Attributes: observation_space (Box(-inf, inf, (obs_dim,), float32)),
@@ -556,13 +557,6 @@ class GymEnv:
         """setattr(self, name, value), as gymnasium.Env.set_wrapper_attr."""
         setattr(self, name, value)
 
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
-
     def __str__(self):
         return "<GymEnv<%s>>" % self.spec.id
 
@@ -570,7 +564,7 @@ class GymEnv:
         return str(self)
 
 
-class GymVecEnv:
+class GymVecEnv(ClosesOnExit):
     """num_envs copies of an lfd env with Gymnasium's vector API over
     lfd.VecEnv (stepped by a pool of threads); made by lfd.gym.make_vec.
 
@@ -696,13 +690,6 @@ class GymVecEnv:
 
     def close_extras(self, **kwargs):
         """Nothing beyond close() (gymnasium's VectorEnv hook)."""
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
 
     def __repr__(self):
         return "GymVecEnv(%s, num_envs=%d)" % (self.spec.id, self.num_envs)
@@ -959,7 +946,7 @@ def _call_factory(factory):
     return genv
 
 
-class PyVecEnv:
+class PyVecEnv(ClosesOnExit):
     """lfd.VecEnv's interface over several lfd.Envs made by lfd.Env.from_gym
     (Python envs, stepped in turn on the calling thread): reset(seed) ->
     (num_envs, obs_dim) rows; step(actions) -> (obs, rewards, end_flags,
@@ -1056,13 +1043,6 @@ class PyVecEnv:
         """Closes every env and its Python env."""
         for env in self.envs:
             env.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
 
     def __repr__(self):
         return "<lfd.gym.PyVecEnv %s x%d>" % (self.name, self.num_envs)
