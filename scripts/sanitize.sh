@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the asan preset (Debug, AddressSanitizer + UndefinedBehaviorSanitizer, no
-# benchmarks) and runs the whole test suite under it. Leaks, memory errors and undefined
-# behaviour all fail the run (see the asan test preset in CMakePresets.json).
+# benchmarks) and runs the test suite under it: every test but the learning-quality ones
+# (below). Leaks, memory errors and undefined behaviour all fail the run (see the asan test
+# preset in CMakePresets.json).
 #
 #   scripts/sanitize.sh [extra ctest arguments]
 #
@@ -13,4 +14,13 @@ cd "$root"
 "$root/scripts/bootstrap.sh"
 cmake --preset asan > /dev/null
 cmake --build --preset asan
-ctest --preset asan -j2 --output-on-failure "$@"
+# The learning-quality tests (a learner beats its baseline or solves a task at a training
+# budget) run in the release suite; under the sanitizers they would spend a third of this
+# phase's time on the same code paths their learners' other tests (resume bit for bit, gradient
+# checks, refusals) already run sanitized. LFD_SANITIZE_ALL=1 runs them too.
+quality='^(IrpoTest\.BeatsBehaviorCloningOnNoisyDemonstrations|SprinqlTest\.BeatsBcOnAllLevelsOnARankedBuiltinTask|SoftguideTest\.ReachesTheSparseGoalWherePpoDoesNot|VinsTest\.ValueIsConservativeOffTheDemosAndVinsRecoversWhereBcDoesNot|PpoLearnerTest\.GaussianPpoSolvesPendulum|BcLearning\.PointReachFromExpertReaches95Percent|BcLearning\.DiscreteMountainCarIsSolved|DwbcTest\.DiscriminatorTellsTheExpertApartAndThePolicyReachesTheFlag|PpoCartpole\.SolvesWithinBudget)$'
+skip=()
+if [[ ${LFD_SANITIZE_ALL:-0} != 1 ]]; then
+  skip=(-E "$quality")
+fi
+ctest --preset asan -j2 --output-on-failure "${skip[@]}" "$@"
