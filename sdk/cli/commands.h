@@ -161,8 +161,9 @@ struct ExportOptions {
 };
 int run_export(const ExportOptions& options);
 
-// verbose: also each task's options (lfd_env_describe).
-int run_envs(bool verbose);
+// verbose: also each task's variants, fields and options (lfd_env_describe); json: every
+// task as a JSON array instead of the table.
+int run_envs(bool verbose, bool json);
 int run_version();
 
 // Refuses to replace an existing file unless force is set.

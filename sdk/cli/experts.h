@@ -11,9 +11,9 @@
 
 namespace lfd::cli {
 
-// $LFD_EXPERTS_DIR if set; else the source tree's experts/ when this binary
-// runs from its build tree and that folder exists; else the installed
-// share/lfd/experts beside the binary's prefix.
+// $LFD_EXPERTS_DIR if set; else ../share/lfd/experts relative to this
+// executable (an install's; in a build tree, a link to the checkout's
+// experts/), so a moved install keeps its experts.
 std::string default_experts_dir();
 
 // "mujoco:hopper?x=1" -> "mujoco_hopper.lfdp"; at_steps > 0 ->

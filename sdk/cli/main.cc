@@ -368,8 +368,10 @@ int run(int argc, char** argv) {
 
   CLI::App* envs = app.add_subcommand(
       "envs", "List every environment (built-in and adapter tasks) with dims and variants");
-  bool envs_verbose = false;
-  envs->add_flag("-v,--verbose", envs_verbose, "Also print every option of each task");
+  bool envs_verbose = false, envs_json = false;
+  envs->add_flag("-v,--verbose", envs_verbose,
+                 "the long form: also each task's variants, fields and every option");
+  envs->add_flag("--json", envs_json, "print every task as JSON (all fields)");
   CLI::App* version = app.add_subcommand("version", "Print the versions of lfd and liblfd");
 
   try {
@@ -400,7 +402,7 @@ int run(int argc, char** argv) {
   if (*eval) return run_eval(ev);
   if (*info) return run_info(in);
   if (*export_cmd) return run_export(ex);
-  if (*envs) return run_envs(envs_verbose);
+  if (*envs) return run_envs(envs_verbose, envs_json);
   if (*version) return run_version();
   return 2;
 }

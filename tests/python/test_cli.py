@@ -204,6 +204,26 @@ class CliTest(CliTestCase):
         proc = run("envs")
         self.assertOk(proc)
         self.assertIn("builtin:point_reach", proc.stdout)
+        width = max(len(line) for line in proc.stdout.splitlines())
+        self.assertLessEqual(width, 100, proc.stdout)
+        rows = {line.split()[0]: line.split() for line in proc.stdout.splitlines()[1:]}
+        self.assertEqual(rows["mujoco:hopper"][-1], "snapshot")  # experts/mujoco_hopper.lfdp
+        self.assertEqual(rows["builtin:point_reach"][-1], "scripted")
+        long_form = run("envs", "-v")
+        self.assertOk(long_form)
+        self.assertIn("reward=sparse|dense", long_form.stdout)
+        self.assertIn("options (key=default):", long_form.stdout)
+        listed = json.loads(run("envs", "--json").stdout)
+        by_spec = {e["spec"]: e for e in listed}
+        self.assertEqual(set(by_spec), set(rows))
+        hopper = by_spec["mujoco:hopper"]
+        self.assertEqual((hopper["obs_dim"], hopper["action"]["kind"], hopper["action"]["dim"]),
+                         (11, "box", 3))
+        self.assertEqual(hopper["expert"], "snapshot")
+        self.assertTrue(hopper["expert_file"].endswith("mujoco_hopper.lfdp"))
+        car = by_spec["builtin:mountain_car"]
+        self.assertEqual((car["action"]["kind"], car["action"]["n"]), ("discrete", 3))
+        self.assertIn("goal", [f["name"] for f in by_spec["builtin:point_reach"]["fields"]])
 
     def test_progress_only_on_a_terminal(self):
         demos = self.path("d.lfdd")

@@ -45,17 +45,9 @@ def expert_file(task):
 
 def listed_tasks():
     """(spec, has scripted expert) of every task `lfd envs` lists."""
-    proc = run("envs")
+    proc = run("envs", "--json")
     assert proc.returncode == 0, proc.stderr
-    tasks = []
-    for line in proc.stdout.splitlines()[1:]:
-        cells = line.split()
-        if not cells or ":" not in cells[0]:
-            break
-        # The first "yes"/"no" cell is the expert column (the action column, "box(2) [-1,
-        # 1]...", splits into several cells, so columns are not counted).
-        yes_no = [c for c in cells[1:] if c in ("yes", "no")]
-        tasks.append((cells[0], bool(yes_no) and yes_no[0] == "yes"))
+    tasks = [(t["spec"], t["scripted_expert"]) for t in json.loads(proc.stdout)]
     assert tasks, proc.stdout
     return tasks
 
