@@ -63,6 +63,13 @@ uint32_t detect(const std::string& path) {
 }
 
 Data read_one(const std::string& path, const lfd_import_options& o) {
+  // A FIFO or device would block or never end a read: only regular files
+  // (and a Minari dataset's directory) are opened.
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0)
+    fail(LFD_E_IO, "%s: cannot read it: %s", path.c_str(), std::strerror(errno));
+  if (!S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))
+    fail(LFD_E_IO, "%s is not a regular file or a directory", path.c_str());
   const uint32_t format = o.format == LFD_FORMAT_AUTO ? detect(path) : o.format;
   const std::vector<std::string> keys = split_list(o.obs_keys);
   const std::vector<std::string> masks = split_list(o.levels_from_mask);

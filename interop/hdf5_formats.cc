@@ -198,7 +198,11 @@ Data read_minari(const std::string& path, const std::vector<std::string>& obs_ke
       fail(LFD_E_FORMAT, "%s is a directory without data/main_data.hdf5 (not a Minari dataset)",
            path.c_str());
     const std::string meta = path + "/metadata.json";
-    if (stat(meta.c_str(), &st) == 0) meta_text = read_text_file(meta);
+    if (stat(meta.c_str(), &st) == 0) {
+      if (!S_ISREG(st.st_mode))
+        fail(LFD_E_IO, "%s is not a regular file", meta.c_str());
+      meta_text = read_text_file(meta);
+    }
   }
   H5Reader r(file);
   nlohmann::json meta = meta_text.empty()

@@ -1262,8 +1262,10 @@ typedef struct lfd_import_options {
  *  i-th file get quality level i (the way ranked-dataset papers keep one
  *  file per level); they must share their spaces. Every value is checked as
  *  lfd_dataset_add_episode does; nothing is returned unless every file was
- *  read whole. Experimental until the next ABI version.
- *  Errors: LFD_E_INVALID_ARGUMENT (NULL arguments, an unknown format),
+ *  read whole. `options` may be NULL (LFD_IMPORT_OPTIONS_INIT's defaults).
+ *  Experimental until the next ABI version.
+ *  Errors: LFD_E_INVALID_ARGUMENT (NULL paths or out, n_paths 0, an unknown
+ *  format, a level outside -1..1000, masks given for a non-robomimic file),
  *  LFD_E_IO (a path cannot be read), LFD_E_FORMAT (a malformed file, a missing
  *  or ragged key: the message names the file and the key), LFD_E_NUMERIC
  *  (NaN/Inf), LFD_E_DIMENSION (files that disagree), LFD_E_UNSUPPORTED

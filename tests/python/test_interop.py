@@ -424,6 +424,22 @@ class MalformedInputTest(Tmp):
         write_file(bad, "episode,obs_0,act_0\n0,1,2,3\n")
         self.assertRefused(lfd.E_FORMAT, lambda: lfd.Dataset.from_file(bad), "4 cells")
 
+    def test_special_files_are_refused_without_blocking(self):
+        fifo = self.path("pipe.csv")
+        os.mkfifo(fifo)  # no writer: opening it for reading would block forever
+        self.assertRefused(lfd.E_IO, lambda: lfd.Dataset.from_file(fifo), "pipe.csv",
+                           "not a regular file")
+        self.assertRefused(lfd.E_IO, lambda: lfd.Dataset.from_file(fifo, format="npz"),
+                           "not a regular file")
+        ds = make_dataset()
+        self.assertRefused(lfd.E_IO, lambda: ds.to_file(fifo, "csv"), "not a regular file")
+        self.assertTrue(os.path.exists(fifo))  # left as it was
+        root = self.path("mds")
+        ds.to_file(root, "minari")
+        os.remove(os.path.join(root, "metadata.json"))
+        os.mkfifo(os.path.join(root, "metadata.json"))
+        self.assertRefused(lfd.E_IO, lambda: lfd.Dataset.from_file(root), "metadata.json")
+
     def test_nothing_half_written(self):
         ds = make_dataset()
         self.assertRefused(lfd.E_IO, lambda: ds.to_file(self.path("no/such/dir/x.npz"), "npz"),
