@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 
 #include "formats.h"
@@ -186,13 +185,7 @@ Data read_csv_text(const std::string& text, const std::string& where) {
   return d;
 }
 
-Data read_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(LFD_E_IO, "%s: cannot read it: %s", path.c_str(), std::strerror(errno));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return read_csv_text(s.str(), path);
-}
+Data read_csv(const std::string& path) { return read_csv_text(read_whole_file(path), path); }
 
 void write_csv(const Data& d, const std::string& path) {
   AtomicOutput out(path);

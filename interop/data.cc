@@ -1,5 +1,6 @@
 #include "data.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -10,7 +11,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <functional>
+#include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 namespace lfd_interop {
@@ -53,6 +55,15 @@ std::vector<float> floats_of(const nlohmann::json& a, size_t n, const char* key,
 }
 
 }  // namespace
+
+std::string read_whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(LFD_E_IO, "%s: cannot read it: %s", path.c_str(), std::strerror(errno));
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) fail(LFD_E_IO, "%s: reading it failed", path.c_str());
+  return s.str();
+}
 
 std::string float_text(float v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -121,6 +132,18 @@ void apply_lfd_record(const std::string& text, Data& d, const std::string& where
   }
 }
 
+namespace {
+bool empty_directory(const std::string& path) {
+  DIR* d = opendir(path.c_str());
+  if (d == nullptr) return false;
+  bool empty = true;
+  while (const dirent* e = readdir(d))
+    if (std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0) empty = false;
+  closedir(d);
+  return empty;
+}
+}  // namespace
+
 AtomicOutput::AtomicOutput(const std::string& path, bool directory)
     : path_(path), directory_(directory) {
   const size_t slash = path.rfind('/');
@@ -131,10 +154,10 @@ AtomicOutput::AtomicOutput(const std::string& path, bool directory)
     fail(LFD_E_IO, "%s: the directory %s does not exist", path.c_str(), dir.c_str());
   if (lstat(path.c_str(), &st) == 0) {
     if (directory) {
-      if (!S_ISDIR(st.st_mode) || rmdir(path.c_str()) != 0)
+      // An empty directory is replaced at commit(); anything else is kept.
+      if (!S_ISDIR(st.st_mode) || !empty_directory(path))
         fail(LFD_E_IO, "%s exists and is not an empty directory; remove it or choose another "
              "path", path.c_str());
-      mkdir(path.c_str(), 0755);  // put back: only the rename replaces it
     } else if (!S_ISREG(st.st_mode)) {
       fail(LFD_E_IO, "%s exists and is not a regular file; lfd writes only regular files",
            path.c_str());
@@ -151,7 +174,6 @@ AtomicOutput::AtomicOutput(const std::string& path, bool directory)
 namespace {
 void remove_tree(const std::string& path) {
   // The temporary directory holds only files lfd wrote, one level deep.
-  std::string cmd;
   struct stat st {};
   if (lstat(path.c_str(), &st) != 0) return;
   if (!S_ISDIR(st.st_mode)) {
@@ -179,7 +201,7 @@ void AtomicOutput::commit() {
   if (directory_) {
     fsync_path(temp_ + "/data/main_data.hdf5");
     fsync_path(temp_ + "/metadata.json");
-    rmdir(path_.c_str());  // the empty directory left in the constructor, if any
+    rmdir(path_.c_str());  // the empty directory the constructor accepted, if any
   } else {
     fsync_path(temp_);
   }

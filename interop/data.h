@@ -62,6 +62,9 @@ std::string lfd_record(const Data& d);
 // when its episode count differs.
 void apply_lfd_record(const std::string& json, Data& d, const std::string& where);
 
+// The bytes of a whole file; LFD_E_IO naming it when it cannot be read.
+std::string read_whole_file(const std::string& path);
+
 // Float text that strtof reads back to the same float ("inf", "-inf" too).
 std::string float_text(float v);
 

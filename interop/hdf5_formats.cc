@@ -7,10 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "formats.h"
 
@@ -180,13 +178,6 @@ std::vector<std::string> numbered(const std::vector<std::string>& names, const c
   return out;
 }
 
-std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 }  // namespace
 
 Data read_minari(const std::string& path, const std::vector<std::string>& obs_keys) {
@@ -201,7 +192,7 @@ Data read_minari(const std::string& path, const std::vector<std::string>& obs_ke
     if (stat(meta.c_str(), &st) == 0) {
       if (!S_ISREG(st.st_mode))
         fail(LFD_E_IO, "%s is not a regular file", meta.c_str());
-      meta_text = read_text_file(meta);
+      meta_text = read_whole_file(meta);
     }
   }
   H5Reader r(file);

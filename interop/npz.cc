@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -197,8 +196,7 @@ Array parse_npy(const std::string& b, const std::string& where, const std::strin
       s = static_cast<int64_t>(static_cast<uint64_t>(s) << shift) >> shift;  // sign-extend
       x = static_cast<double>(s);
     }
-    a.values[i] = kind == 'f' && width == 4 ? [&] { float f; std::memcpy(&f, p, 4); return f; }()
-                                            : static_cast<float>(x);
+    a.values[i] = static_cast<float>(x);  // exact for float32 (read as double above)
   }
   return a;
 }
@@ -261,14 +259,6 @@ std::string zip(const std::vector<std::pair<std::string, std::string>>& files,
   return out;
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(LFD_E_IO, "%s: cannot read it: %s", path.c_str(), std::strerror(errno));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 }  // namespace
 
 Data read_npz_bytes(const std::string& bytes, const std::string& where) {
@@ -296,7 +286,7 @@ Data read_npz_bytes(const std::string& bytes, const std::string& where) {
   return flat_to_data(f, where);
 }
 
-Data read_npz(const std::string& path) { return read_npz_bytes(read_file(path), path); }
+Data read_npz(const std::string& path) { return read_npz_bytes(read_whole_file(path), path); }
 
 void write_npz(const Data& d, const std::string& path) {
   const Flat f = data_to_flat(d);
