@@ -78,10 +78,9 @@ Data from_lfd(const lfd_dataset* ds) {
   const std::string where = "the dataset";
   Data d;
   struct lfd_dataset_info info = LFD_DATASET_INFO_INIT;
+  // An open episode is not among info.episodes: it is not exported (as
+  // lfd_dataset_save does not save it).
   check(lfd_dataset_info(ds, &info), where, "its summary");
-  if (info.open_episode) {
-    // An open episode is not exported (as lfd_dataset_save does).
-  }
   d.obs_dim = info.obs_dim;
   d.act_dim = info.act_dim;
   d.n_actions = info.action_kind == LFD_SPACE_DISCRETE ? info.n_actions : 0;

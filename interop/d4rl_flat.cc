@@ -7,8 +7,6 @@ namespace lfd_interop {
 
 namespace {
 
-constexpr uint32_t kEnd = LFD_END_TERMINATED | LFD_END_TRUNCATED;
-
 // Rows and row width of a per-step array; LFD_E_FORMAT when its rows are not n.
 size_t width_of(const Array& a, const char* key, size_t n, const std::string& where) {
   if (a.shape.empty() || a.shape.size() > 2)
@@ -110,7 +108,6 @@ Flat data_to_flat(const Data& d) {
       f.timeouts.values.push_back(last && !term ? 1.0f : 0.0f);
     }
   }
-  (void)kEnd;
   f.record = lfd_record(d);
   return f;
 }

@@ -44,11 +44,10 @@ bool ends_with(const std::string& s, const char* tail) {
   return s.size() >= n && s.compare(s.size() - n, n, tail) == 0;
 }
 
-uint32_t detect(const std::string& path) {
-  struct stat st {};
-  if (stat(path.c_str(), &st) != 0)
-    fail(LFD_E_IO, "%s: cannot read it: %s", path.c_str(), std::strerror(errno));
-  if (S_ISDIR(st.st_mode)) return LFD_FORMAT_MINARI;
+// The format of `path` (a directory is a Minari dataset) by its extension or,
+// for HDF5, its keys.
+uint32_t detect(const std::string& path, bool is_dir) {
+  if (is_dir) return LFD_FORMAT_MINARI;
   if (ends_with(path, ".npz")) return LFD_FORMAT_NPZ;
   if (ends_with(path, ".csv")) return LFD_FORMAT_CSV;
   H5Reader r(path);
@@ -70,7 +69,8 @@ Data read_one(const std::string& path, const lfd_import_options& o) {
     fail(LFD_E_IO, "%s: cannot read it: %s", path.c_str(), std::strerror(errno));
   if (!S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))
     fail(LFD_E_IO, "%s is not a regular file or a directory", path.c_str());
-  const uint32_t format = o.format == LFD_FORMAT_AUTO ? detect(path) : o.format;
+  const uint32_t format =
+      o.format == LFD_FORMAT_AUTO ? detect(path, S_ISDIR(st.st_mode)) : o.format;
   const std::vector<std::string> keys = split_list(o.obs_keys);
   const std::vector<std::string> masks = split_list(o.levels_from_mask);
   if (!masks.empty() && format != LFD_FORMAT_ROBOMIMIC)

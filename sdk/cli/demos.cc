@@ -437,9 +437,8 @@ int run_demos_import(const DemosImportOptions& o) {
 
 int run_demos_export(const DemosExportOptions& o) {
   const uint32_t format = format_code(o.format);
-  if (o.force) {
-    // --force replaces a file (a directory stays refused: export never deletes one).
-  }
+  // --force replaces a file; a Minari directory is never replaced (the export
+  // refuses a non-empty one and deletes nothing).
   if (format != LFD_FORMAT_MINARI) check_can_write(o.out, o.force);
   Dataset ds = load_dataset(o.file);
   check(lfd_dataset_export(ds.get(), format, o.out.c_str()));
