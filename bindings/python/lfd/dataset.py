@@ -197,8 +197,8 @@ class Dataset(Handle):
         if act is None:
             N.fail(N.E_INVALID_ARGUMENT, "act is None, expected the episode's actions")
         if np is not None:
-            a_arr = np.asarray(act, dtype=np.float32)
-            steps = a_arr.shape[0] if a_arr.ndim > 0 else 1
+            act = np.asarray(act, dtype=np.float32)  # converted once; FloatIn keeps it
+            steps = act.shape[0] if act.ndim > 0 else 1
         else:
             steps = len(act)
         rows = steps if final_obs is not None else steps + 1

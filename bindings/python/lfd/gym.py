@@ -498,6 +498,15 @@ class GymEnv(ClosesOnExit):
             self._np_random, self._np_random_seed = _seeded_generator()
         return self._np_random_seed
 
+    def _reset_seed(self, seed):
+        """The lfd seed of a reset: `seed` itself, np_random reseeded from it;
+        or, for None, one drawn from np_random."""
+        if seed is None:
+            return int(self.np_random.integers(0, _U64, dtype=np.uint64))
+        seed = _check_episode_seed(seed)
+        self._np_random, self._np_random_seed = _seeded_generator(seed)
+        return seed
+
     def reset(self, *, seed=None, options=None):
         """Starts an episode; returns (obs, info). reset(seed=s) resets the
         lfd env with seed s exactly (as lfd.Env.reset(s)) and reseeds
@@ -506,11 +515,7 @@ class GymEnv(ClosesOnExit):
         holds "episode_seed". options must be empty (set env options at
         make)."""
         _check_reset_options(options)
-        if seed is not None:
-            episode = _check_episode_seed(seed)
-            self._np_random, self._np_random_seed = _seeded_generator(episode)
-        else:
-            episode = int(self.np_random.integers(0, _U64, dtype=np.uint64))
+        episode = self._reset_seed(seed)
         obs = self.lfd_env.reset(episode)
         return np.asarray(obs, dtype=np.float32), {"episode_seed": episode}
 
@@ -621,6 +626,7 @@ class GymVecEnv(ClosesOnExit):
 
     np_random = GymEnv.np_random
     np_random_seed = GymEnv.np_random_seed
+    _reset_seed = GymEnv._reset_seed
 
     def reset(self, *, seed=None, options=None):
         """Resets every env; returns (obs (num_envs, obs_dim) float32, {}).
@@ -632,11 +638,7 @@ class GymVecEnv(ClosesOnExit):
         if isinstance(seed, (list, tuple)) or (np is not None and isinstance(seed, np.ndarray)):
             raise TypeError("lfd's vector env derives every env's seeds from one: pass an int "
                             "seed, not a sequence")
-        if seed is not None:
-            top = _check_episode_seed(seed)
-            self._np_random, self._np_random_seed = _seeded_generator(top)
-        else:
-            top = int(self.np_random.integers(0, _U64, dtype=np.uint64))
+        top = self._reset_seed(seed)
         obs = self.lfd_vec_env.reset(top)
         return np.asarray(obs, dtype=np.float32).reshape(self.num_envs, self._obs_dim), {}
 
