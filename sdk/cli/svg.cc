@@ -90,14 +90,32 @@ struct Range {
 struct Axis {
   std::vector<double> ticks;
   double lo = 0, hi = 1;
-  explicit Axis(Range r) {
+  // tight: the axis spans exactly the data (the x axis: steps past the last
+  // row would read as training that did not happen), with the nice ticks
+  // that fall inside; otherwise it widens to the nice ticks around the data.
+  Axis(Range r, bool tight) {
     if (r.empty()) r.lo = 0, r.hi = 1;
     ticks = nice_ticks(r.lo, r.hi, 5);
     lo = ticks.front();
     hi = ticks.back();
+    if (tight && r.hi > r.lo) {
+      lo = r.lo;
+      hi = r.hi;
+      const double eps = 1e-9 * (hi - lo);
+      std::vector<double> inside;
+      for (double t : ticks)
+        if (t >= lo - eps && t <= hi + eps) inside.push_back(t);
+      ticks = inside;
+    }
   }
   double frac(double v) const { return (v - lo) / (hi - lo); }
 };
+
+// A column name as an axis label: "eval_return" reads "eval return".
+std::string readable(std::string name) {
+  std::replace(name.begin(), name.end(), '_', ' ');
+  return name;
+}
 
 }  // namespace
 
@@ -171,7 +189,7 @@ std::string render_svg(const Chart& chart) {
       for (double v : s.x) xr.add(v);
     }
   }
-  const Axis xa(xr);
+  const Axis xa(xr, /*tight=*/true);
 
   std::string o;
   o += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
@@ -198,7 +216,7 @@ std::string render_svg(const Chart& chart) {
       for (double v : s.low) yr.add(v);
       for (double v : s.high) yr.add(v);
     }
-    const Axis ya(yr);
+    const Axis ya(yr, /*tight=*/false);
     auto px = [&](double v) { return kLeft + xa.frac(v) * kPlotW; };
     auto py = [&](double v) { return bottom - ya.frac(v) * kPlotH; };
 
@@ -221,7 +239,7 @@ std::string render_svg(const Chart& chart) {
     }
     o += format("<text class=\"axis-label\" x=\"%s\" y=\"%s\" text-anchor=\"middle\">%s</text>\n",
                 num(kLeft + kPlotW / 2).c_str(), num(bottom + 38).c_str(),
-                escape(chart.x_label).c_str());
+                escape(readable(chart.x_label)).c_str());
     o += "</g>\n<g class=\"y-axis\">\n";
     for (size_t k = 0; k < ya.ticks.size(); ++k) {
       const double t = ya.ticks[k];
@@ -238,7 +256,7 @@ std::string render_svg(const Chart& chart) {
         "<text class=\"axis-label\" x=\"%s\" y=\"%s\" text-anchor=\"middle\" "
         "transform=\"rotate(-90 %s %s)\">%s</text>\n",
         num(lx).c_str(), num(ly).c_str(), num(lx).c_str(), num(ly).c_str(),
-        escape(p.y_label).c_str());
+        escape(readable(p.y_label)).c_str());
     o += "</g>\n";
 
     // Bands under every line.

@@ -108,10 +108,18 @@ class PlotTest(CliTestCase):
         # Axis ticks and labels are there.
         eval_panel = panels["eval_return"]
         ticks = [t.text for t in self.of_class(eval_panel, "text", "tick")]
-        self.assertIn("0", ticks)
         self.assertIn("10k", ticks)
+        self.assertNotIn("0", ticks, "the x axis starts at the first row (1000), not at 0")
         labels = [t.text for t in self.of_class(eval_panel, "text", "axis-label")]
-        self.assertEqual(labels, ["steps", "eval_return"])
+        self.assertEqual(labels, ["steps", "eval return"])
+        # The x axis ends at the data: the longest run's first and last
+        # points sit on the frame's left and right edges.
+        frame = self.of_class(eval_panel, "rect", "frame")[0]
+        left = float(frame.get("x"))
+        right = left + float(frame.get("width"))
+        xs = [x for line in self.of_class(eval_panel, "polyline", "mean") for x, _ in points(line)]
+        self.assertAlmostEqual(min(xs), left, places=1)
+        self.assertAlmostEqual(max(xs), right, places=1)
 
     def test_mean_is_taken_on_the_shared_range_and_skips_empty_cells(self):
         # Run 1 has values at 0, 10, ..., 100; run 2 at 55, 65, ..., 145 (its
