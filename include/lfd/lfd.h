@@ -748,12 +748,33 @@ typedef struct lfd_progress {
   double loss;          /* latest training loss, NaN if none */
   double value;         /* latest validation loss or return, NaN if none */
   const char* phase;    /* short static label: "train", "record", "eval" */
+  /* ---- version 1.2: present when struct_size covers them (lfd 1.0 and 1.1
+     pass 56 bytes). The strings are valid during the callback only. ---- */
+  const char* stage;      /* the learner's stage within "train" ("bc",
+                             "value and model", "rl 2/3", ...); NULL when
+                             the learner has a single stage or phase is not
+                             "train" */
+  const char* loss_name;  /* what `loss` is ("loss", "critic loss", ...);
+                             NULL when loss is NaN */
+  const char* value_name; /* what `value` is ("validation loss", "return",
+                             "model loss", ...); NULL when value is NaN */
 } lfd_progress;
 
 /** Called periodically during long calls on the calling thread. Return 0 to
- *  continue, non-zero to stop: the call then returns LFD_E_CANCELLED after
- *  leaving its handle in a consistent state. */
+ *  continue; LFD_PROGRESS_PAUSE to stop lfd_learner_train at its next resume
+ *  point; any other value to stop at once. Either way the call returns
+ *  LFD_E_CANCELLED and the handle stays usable. Stopped at once, a learner
+ *  may be mid-iteration, and a checkpoint saved then need not resume bit for
+ *  bit; paused, it is at an iteration boundary (offline learners finish the
+ *  current epoch or stage chunk, online ones the current rollout and
+ *  update), where saving a checkpoint and training on from it gives bit for
+ *  bit what not stopping would have. Other calls (lfd_record, lfd_eval)
+ *  treat LFD_PROGRESS_PAUSE as any other non-zero value. */
 typedef int32_t (*lfd_progress_fn)(const lfd_progress* progress, void* user);
+
+/** The progress callback's "stop at the next resume point" (since lfd 1.2;
+ *  earlier versions stop at once on it, as on any non-zero value). */
+#define LFD_PROGRESS_PAUSE 2
 
 /* ------------------------------------------------------------------------ */
 /* Recording demonstrations                                                 */
@@ -1352,6 +1373,18 @@ LFD_API lfd_status lfd_policy_export_onnx(const lfd_policy* policy, const char* 
  *  size_out), LFD_E_UNSUPPORTED, LFD_E_BUFFER_TOO_SMALL. */
 LFD_API lfd_status lfd_policy_export_onnx_memory(const lfd_policy* policy, void* buf,
                                                  size_t capacity, size_t* size_out);
+
+/** The policy's networks as a JSON array, with the 1.2 buffer protocol: one
+ *  object per network in the snapshot's order, e.g.
+ *    [{"name":"pi","widths":[11,256,256,3],
+ *      "activations":["relu","relu","identity"],"layer_norm":false,
+ *      "parameters":69891}]
+ *  where widths are the input and every layer's output size, activations
+ *  one per layer ("identity", "tanh", "relu") and layer_norm true when any
+ *  layer normalizes. `lfd info` prints it. Experimental until a structured
+ *  form settles. Errors: LFD_E_INVALID_HANDLE, LFD_E_BUFFER_TOO_SMALL. */
+LFD_API lfd_status lfd_policy_networks_json(const lfd_policy* policy, char* buf,
+                                            size_t capacity, size_t* length_out);
 
 #endif /* LFD_EXPERIMENTAL_API */
 

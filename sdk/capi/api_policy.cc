@@ -1,7 +1,10 @@
 // lfd_policy_*: needs only sdk/policy and sdk/data, and is all of
 // liblfd_runtime's policy calls.
+#include <cstdio>
+
 #include "capi/policy_object.h"
 #include "data/policy_io.h"
+#include "nn/activation.h"
 
 using namespace lfd;
 using namespace lfd::capi;
@@ -16,6 +19,25 @@ lfd_policy* wrap_policy(PolicySnapshot snap) {
 }  // namespace lfd::capi
 
 namespace {
+// A JSON string's body: quotes, backslashes and control bytes escaped (a
+// loaded file's network names are whatever the file says).
+std::string json_escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 Handle<PolicyObject> policy_ro(const lfd_policy* p) {
   return lookup<PolicyObject>(p, Kind::kPolicy, Access::kShared, "policy");
 }
@@ -160,6 +182,30 @@ LFD_API lfd_status lfd_policy_metadata_key_at(const lfd_policy* policy, uint32_t
   return guard("lfd_policy_metadata_key_at", [&] {
     auto h = policy_ro(policy);
     copy_string_out(key_at(h->policy->snapshot().metadata, index), buf, capacity, length_out);
+  });
+}
+
+LFD_API lfd_status lfd_policy_networks_json(const lfd_policy* policy, char* buf,
+                                            size_t capacity, size_t* length_out) {
+  return guard("lfd_policy_networks_json", [&] {
+    auto h = policy_ro(policy);
+    std::string j = "[";
+    for (const NetworkData& n : h->policy->snapshot().networks) {
+      if (j.size() > 1) j += ',';
+      j += "{\"name\":\"" + json_escape(n.name) + "\",\"widths\":[" +
+           std::to_string(n.input_dim());
+      std::string acts;
+      bool ln = false;
+      for (const LayerData& l : n.layers) {
+        j += "," + std::to_string(l.out);
+        acts += std::string(acts.empty() ? "" : ",") + "\"" + nn::activation_name(l.activation) + "\"";
+        ln = ln || l.layer_norm;
+      }
+      j += "],\"activations\":[" + acts + "],\"layer_norm\":" + (ln ? "true" : "false") +
+           ",\"parameters\":" + std::to_string(n.num_parameters()) + "}";
+    }
+    j += "]";
+    copy_string_out(j, buf, capacity, length_out);
   });
 }
 

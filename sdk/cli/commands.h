@@ -48,6 +48,7 @@ struct TrainOptions {
   uint64_t eval_seed = 1000000;
   std::string out;
   std::string checkpoint;
+  uint64_t checkpoint_every = 0;  // units between checkpoint saves (0 = only at the end)
   std::string resume;
   bool force = false;
 };

@@ -1,5 +1,6 @@
 // `lfd info FILE`: summary of a dataset (.lfdd) or policy (.lfdp). The kind
 // is found by loading: a file of the other kind fails with LFD_E_FORMAT.
+#define LFD_EXPERIMENTAL_API  // lfd_policy_networks_json
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
@@ -97,8 +98,26 @@ int print_dataset(const std::string& path, const lfd_dataset* ds, bool json) {
   return 0;
 }
 
+// The networks' shapes, as lfd_policy_networks_json gives them.
+nlohmann::json networks_of(const lfd_policy* policy) {
+  const std::string text = *lfd::cpp::read_string(
+      [&](char* b, size_t c, size_t* n) { return lfd_policy_networks_json(policy, b, c, n); });
+  return nlohmann::json::parse(text);
+}
+
+// "11 -> 256 -> 256 -> 3, relu relu identity, layer norm".
+std::string network_line(const nlohmann::json& n) {
+  std::string widths, acts;
+  for (const auto& w : n["widths"]) widths += (widths.empty() ? "" : " -> ") + w.dump();
+  for (const auto& a : n["activations"])
+    acts += (acts.empty() ? "" : " ") + a.get<std::string>();
+  return widths + " (" + acts + (n["layer_norm"].get<bool>() ? "; layer norm" : "") + "), " +
+         n["parameters"].dump() + " parameters";
+}
+
 int print_policy(const std::string& path, const lfd_policy* policy, bool json) {
   const struct lfd_policy_info info = policy_info(policy);
+  const nlohmann::json networks = networks_of(policy);
   std::vector<std::pair<std::string, std::string>> meta;
   for (const std::string& key : metadata_keys(policy, &lfd_policy_metadata_key_at)) {
     if (auto value = policy_metadata(policy, key)) meta.emplace_back(key, *value);
@@ -114,7 +133,8 @@ int print_policy(const std::string& path, const lfd_policy* policy, bool json) {
         {"n_actions", info.n_actions},
         {"act_kind", act_kind_name(info.act_kind)},
         {"num_networks", info.num_networks},
-        {"num_parameters", info.num_parameters}};
+        {"num_parameters", info.num_parameters},
+        {"networks", networks}};
     j["metadata"] = nlohmann::json::object();
     for (const auto& [key, value] : meta) j["metadata"][key] = value;
     std::printf("%s\n", j.dump(2).c_str());
@@ -128,6 +148,17 @@ int print_policy(const std::string& path, const lfd_policy* policy, bool json) {
               act_kind_name(info.act_kind));
   std::printf("  networks     %u (%llu parameters)\n", info.num_networks,
               static_cast<unsigned long long>(info.num_parameters));
+  for (const auto& n : networks)
+    std::printf("    %-10s %s\n", n["name"].get<std::string>().c_str(), network_line(n).c_str());
+  // What it was trained on, when the learner recorded it.
+  const auto meta_value = [&](const std::string& key) -> std::string {
+    for (const auto& [k, v] : meta)
+      if (k == key) return v;
+    return "";
+  };
+  if (!meta_value("train_data").empty())
+    std::printf("  trained on   %s\n", meta_value("train_data").c_str());
+  if (!meta_value("env").empty()) std::printf("  env          %s\n", meta_value("env").c_str());
   if (!meta.empty()) {
     std::printf("  metadata:\n");
     for (const auto& [key, value] : meta) std::printf("    %s = %s\n", key.c_str(), value.c_str());

@@ -333,7 +333,15 @@ int run(int argc, char** argv) {
   train->add_option("--eval-seed", tr.eval_seed, "first seed of that evaluation")
       ->capture_default_str();
   train->add_option("-o,--out", tr.out, "output policy (.lfdp)")->required();
-  train->add_option("--checkpoint", tr.checkpoint, "also save the learner state (.lfdc) here");
+  train->add_option("--checkpoint", tr.checkpoint,
+                    "also save the learner state (.lfdc) here: at the end, on Ctrl-C (which "
+                    "stops at the next resume point) and with --checkpoint-every");
+  train
+      ->add_option("--checkpoint-every", tr.checkpoint_every,
+                   "also save the checkpoint at the first resume point after every N steps "
+                   "(0 = not periodically)")
+      ->capture_default_str()
+      ->check(whole_at_least(0));
   train->add_option("--resume", tr.resume, "continue from a checkpoint (.lfdc)")
       ->check(CLI::ExistingFile);
   train->add_flag("--force", tr.force, "overwrite existing output files");
@@ -414,6 +422,10 @@ int main(int argc, char** argv) {
   try {
     return lfd::cli::run(argc, argv);
   } catch (const lfd::cli::Failure& e) {
+    if (e.status() == LFD_E_CANCELLED && lfd::cli::interrupted() > 0) {
+      std::fprintf(stderr, "lfd: interrupted: %s\n", e.what());
+      return lfd::cli::kExitInterrupted;
+    }
     std::fprintf(stderr, "lfd: error: %s: %s\n", lfd_status_name(e.status()), e.what());
     return 1;
   } catch (const lfd::cli::UsageError& e) {

@@ -20,8 +20,11 @@ int run_train(const TrainOptions& o) {
   if (!o.resume.empty() && !o.config.empty()) {
     throw UsageError("--config does not apply with --resume (the checkpoint holds the config)");
   }
+  if (o.checkpoint_every > 0 && o.checkpoint.empty())
+    throw UsageError("--checkpoint-every needs --checkpoint FILE (where to save)");
   check_can_write(o.out, o.force);
-  if (!o.checkpoint.empty()) check_can_write(o.checkpoint, o.force);
+  // Continuing a checkpoint in place (--resume X --checkpoint X) is no overwrite by surprise.
+  if (!o.checkpoint.empty() && o.checkpoint != o.resume) check_can_write(o.checkpoint, o.force);
 
   Learner learner;
   if (o.resume.empty()) {
@@ -59,9 +62,55 @@ int run_train(const TrainOptions& o) {
     check(lfd_learner_set_env(learner.get(), env.get()));
   }
 
+  // 0 = the learner's configured budget (what --steps set, or its default;
+  // after --resume, what is left of it), so that an interrupted run resumed
+  // from its checkpoint ends exactly where the whole run would have. With
+  // --resume, --steps N trains N more units instead.
+  const uint64_t budget = o.resume.empty() ? 0 : o.steps;
   ProgressPrinter progress("train " + o.algo);
+  progress.set_pausable(true);
   const auto start = std::chrono::steady_clock::now();
-  check(lfd_learner_train(learner.get(), o.steps, &ProgressPrinter::callback, &progress));
+  uint64_t trained = 0;  // units trained by this command
+  uint64_t planned = 0;  // the first call's total: the whole run
+  uint64_t next_save = o.checkpoint_every;
+  for (bool first = true;; first = false) {
+    progress.set_base(trained, planned);
+    progress.set_pause_after(o.checkpoint_every > 0 ? next_save - trained : 0);
+    const lfd_status st = lfd_learner_train(learner.get(), budget == 0 ? 0 : budget - trained,
+                                            &ProgressPrinter::callback, &progress);
+    trained += progress.done();
+    if (first) planned = progress.total();
+    if (st == LFD_OK) break;
+    if (st != LFD_E_CANCELLED || !progress.paused()) check(st);  // throws
+    if (interrupted() == 0) {
+      // --checkpoint-every: a resume point was reached; save and go on.
+      check(lfd_learner_save_checkpoint(learner.get(), o.checkpoint.c_str()));
+      progress.note(format("saved checkpoint %s at %llu steps", o.checkpoint.c_str(),
+                           static_cast<unsigned long long>(trained)));
+      while (next_save <= trained) next_save += o.checkpoint_every;
+      continue;
+    }
+    // Ctrl-C: the learner stopped at a resume point.
+    progress.finish();
+    std::printf("interrupted after %llu of %llu steps\n", static_cast<unsigned long long>(trained),
+                static_cast<unsigned long long>(planned));
+    lfd_policy* raw_policy = nullptr;
+    check(lfd_learner_export_policy(learner.get(), &raw_policy));
+    Policy policy(raw_policy);
+    check(lfd_policy_save(policy.get(), o.out.c_str()));
+    std::printf("saved %s (the policy so far)\n", o.out.c_str());
+    if (o.checkpoint.empty()) {
+      std::printf("no --checkpoint was given, so this run cannot be resumed\n");
+    } else {
+      check(lfd_learner_save_checkpoint(learner.get(), o.checkpoint.c_str()));
+      std::printf("saved %s (checkpoint)\nresume with: lfd train --resume %s%s -o %s --checkpoint "
+                  "%s --force\n",
+                  o.checkpoint.c_str(), o.checkpoint.c_str(),
+                  o.env.empty() ? "" : (" --env '" + o.env + "'").c_str(), o.out.c_str(),
+                  o.checkpoint.c_str());
+    }
+    return kExitInterrupted;
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   progress.finish();
@@ -94,16 +143,20 @@ int run_train(const TrainOptions& o) {
   std::string last;
   if (auto steps = policy_metadata(policy.get(), "train_steps")) {
     last = *steps + " steps in total";
-  } else if (progress.done() > 0) {
-    last = format("%llu steps", static_cast<unsigned long long>(progress.done()));
+  } else if (trained > 0) {
+    last = format("%llu steps", static_cast<unsigned long long>(trained));
   }
   if (!last.empty()) {
     last += format(", %.1f s", seconds);
-    if (std::isfinite(progress.loss())) last += format(", loss %.4g", progress.loss());
+    // The learner's last reported numbers, under the names it gave them.
+    if (std::isfinite(progress.loss()))
+      last += format(", %s %.4g",
+                     progress.loss_name().empty() ? "loss" : progress.loss_name().c_str(),
+                     progress.loss());
     if (auto val = policy_metadata(policy.get(), "validation_loss")) {
       last += ", validation loss " + *val;
-    } else if (std::isfinite(progress.value())) {
-      last += format(", validation loss %.4g", progress.value());
+    } else if (std::isfinite(progress.value()) && !progress.value_name().empty()) {
+      last += format(", %s %.4g", progress.value_name().c_str(), progress.value());
     }
     std::printf("%s\n", last.c_str());
   }

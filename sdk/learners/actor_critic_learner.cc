@@ -103,7 +103,7 @@ void ActorCriticLearner::collect_rollout(VecEnv& vec, rl::RolloutEpisodes* eps,
 TrainReport ActorCriticLearner::end_iteration(const CurveRow& row, double loss,
                                               ProgressReporter& progress) {
   try {
-    curve_.record(*env_, row, [this] { return export_policy(); });
+    curve_.record(env_, row, [this] { return export_policy(); });
   } catch (...) {
     curve_.pause_clock();
     throw;

@@ -68,8 +68,11 @@ std::string kept_rows(const std::string& path, uint64_t max_steps) {
 
 }  // namespace
 
-CurveOptions read_curve_options(ConfigReader& r) {
+CurveOptions read_curve_options(ConfigReader& r, bool only_if_given) {
   CurveOptions o;
+  if (only_if_given && !r.has("curve_file") && !r.has("eval_every") && !r.has("eval_episodes") &&
+      !r.has("eval_seed"))
+    return o;
   o.file = r.get_string("curve_file", "");
   o.eval_every = static_cast<uint64_t>(r.get_int("eval_every", 10000, 0, int64_t{1} << 50));
   o.eval_episodes = static_cast<uint32_t>(r.get_int("eval_episodes", 10, 1, 1000000));
@@ -126,7 +129,7 @@ bool CurveRecorder::evaluate_now(const Env& env, const std::function<PolicySnaps
   return true;
 }
 
-void CurveRecorder::record(const Env& env, const CurveRow& row,
+void CurveRecorder::record(const Env* env, const CurveRow& row,
                            const std::function<PolicySnapshot()>& policy) {
   if (!enabled()) return;
   const size_t n_values = columns_.size() - std::size(kFixedColumns);
@@ -145,7 +148,7 @@ void CurveRecorder::record(const Env& env, const CurveRow& row,
     EvalResult r;
     bool ok = false;
     try {
-      ok = evaluate_now(env, policy, &r);
+      ok = env != nullptr && evaluate_now(*env, policy, &r);
     } catch (...) {
       if (was_running) resume_clock();
       throw;

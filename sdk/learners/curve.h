@@ -14,7 +14,7 @@
 //
 // Evaluation runs on a separate env made with make_env(name of the training
 // env); a host (callback) env cannot be copied, so its curve has empty
-// evaluation cells. Evaluation never touches the learner's RNG or envs, so a
+// evaluation cells, as has an offline learner's given no env. Evaluation never touches the learner's RNG or envs, so a
 // curve changes nothing in training (and checkpoint resume stays bit-exact).
 //
 // Resume: describe() keeps the next evaluation step and the wall time so
@@ -50,7 +50,10 @@ struct CurveOptions {
 };
 
 // Reads the four keys above from r (so they are known to r.finish()).
-CurveOptions read_curve_options(ConfigReader& r);
+// only_if_given: none of them is read (nor resolved into the learner's
+// config) unless one is set, so a learner that gained a curve after lfd 1.1
+// (bc, vins) still saves a 1.1 checkpoint's config exactly as it was.
+CurveOptions read_curve_options(ConfigReader& r, bool only_if_given = false);
 
 // One iteration's numbers. NaN = empty cell.
 struct CurveRow {
@@ -79,11 +82,12 @@ class CurveRecorder {
 
   // After each iteration: evaluates `policy()` when row.steps has reached
   // the next evaluation step (then schedules the one after), appends the
-  // row and flushes. `env` is the training env (its spec name is copied).
+  // row and flushes. `env` is the training env (its spec name is copied),
+  // or nullptr for none (an offline learner's: no evaluation).
   // Throws LFD_E_IO naming the file when it cannot be written (the caller's
   // iteration has already happened; the recorder stays consistent so a
   // later call can retry). Does nothing when not enabled().
-  void record(const Env& env, const CurveRow& row,
+  void record(const Env* env, const CurveRow& row,
               const std::function<PolicySnapshot()>& policy);
 
   // The next evaluation step, the last row's steps and the wall time so far

@@ -46,20 +46,30 @@ LearnerState Learner::save_state() const {
   return st;
 }
 
-void Learner::train(uint64_t budget, lfd_progress_fn fn, void* user) {
-  if (budget == 0) budget = default_budget();
+void Learner::train(uint64_t budget, lfd_progress_fn fn, void* user, double report_interval) {
   const uint64_t start = steps_done();
-  ProgressReporter progress(fn, user, "train", budget);
+  // 0 = the configured budget: what is left of it when the learner has
+  // already trained (a resumed checkpoint), so the progress total is true.
+  if (budget == 0) budget = default_budget() > start ? default_budget() - start : default_budget();
+  ProgressReporter progress(fn, user, "train", budget, report_interval);
   progress.set_offset(start);
-  double last_loss = NAN, last_val = NAN;
+  progress.set_pausable(true);
   while (!finished()) {
     const uint64_t spent = steps_done() - start;
     if (spent >= budget && !unpaid_work_pending()) break;
-    TrainReport r = iterate(budget - spent, progress);
-    last_loss = r.loss;
-    last_val = std::isnan(r.validation_loss) ? r.train_return : r.validation_loss;
+    iterate(budget - spent, progress);
+    // A pause asked for in the last iteration is no pause: the work is done.
+    if (progress.pause_requested() && !finished()) {
+      progress.notify(steps_done());
+      fail(LFD_E_CANCELLED,
+           "training paused at a resume point after %llu steps (%llu in this call); save a "
+           "checkpoint now to continue from here bit for bit",
+           static_cast<unsigned long long>(steps_done()),
+           static_cast<unsigned long long>(steps_done() - start));
+    }
   }
-  progress.report(steps_done(), last_loss, last_val, true);
+  // The last numbers the learner reported, under its own names.
+  progress.report(steps_done(), progress.last_loss(), progress.last_value(), true);
 }
 
 }  // namespace lfd

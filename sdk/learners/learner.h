@@ -60,8 +60,12 @@ class Learner {
   // (learner_registry.h), which loads into a fresh learner.
   LearnerState save_state() const;
 
-  // Runs iterate() until `budget` more units are spent or finished().
-  void train(uint64_t budget, lfd_progress_fn fn, void* user);
+  // Runs iterate() until `budget` more units are spent or finished()
+  // (budget 0: what is left of default_budget()). Reports progress at most
+  // every `report_interval` seconds (0 = at every report, for tests); a
+  // LFD_PROGRESS_PAUSE answer ends the call with LFD_E_CANCELLED once the
+  // current iteration is done, a resume point.
+  void train(uint64_t budget, lfd_progress_fn fn, void* user, double report_interval = 0.1);
 
   const std::vector<Dataset>& demonstrations() const { return demos_; }
   // The config as resolved at creation (every key with its value).

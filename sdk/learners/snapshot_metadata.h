@@ -15,8 +15,10 @@ namespace lfd {
 void set_common_metadata(const Config& resolved, PolicySnapshot* s);
 // The dataset digests of the demonstrations, comma-joined.
 std::string demos_digest(const std::vector<Dataset>& demos);
-// "dataset_digest" and, when the demonstrations name the env they were
-// recorded on (all the same), "env".
+// "N episodes (S steps) in D dataset(s); episodes per level 0: a, 1: b".
+std::string demos_summary(const std::vector<Dataset>& demos);
+// "dataset_digest", "train_data" (demos_summary) and, when the
+// demonstrations name the env they were recorded on (all the same), "env".
 void set_demos_metadata(const std::vector<Dataset>& demos, PolicySnapshot* s);
 
 }  // namespace lfd

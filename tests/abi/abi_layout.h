@@ -28,7 +28,7 @@
   S(lfd_episode_info, 24)        \
   S(struct lfd_env_info, 168)    \
   S(lfd_env_callbacks, 144)      \
-  S(lfd_progress, 56)            \
+  S(lfd_progress, 80)            \
   S(lfd_record_options, 48)      \
   S(lfd_train_report, 56)        \
   S(struct lfd_policy_info, 168) \
@@ -107,6 +107,9 @@
   F(lfd_progress, loss, 32, double)                       \
   F(lfd_progress, value, 40, double)                      \
   F(lfd_progress, phase, 48, const char*)                 \
+  F(lfd_progress, stage, 56, const char*)                 \
+  F(lfd_progress, loss_name, 64, const char*)             \
+  F(lfd_progress, value_name, 72, const char*)            \
   F(lfd_record_options, struct_size, 0, uint32_t)         \
   F(lfd_record_options, episodes, 4, uint32_t)            \
   F(lfd_record_options, seed, 8, uint64_t)                \
@@ -184,7 +187,8 @@
   M(LFD_ENV_CALLBACKS_V1_SIZE, 96)                                              \
   M(LFD_ACT_MEAN, 0)                                                            \
   M(LFD_ACT_ARGMAX, 1)                                                          \
-  M(LFD_ACT_PROCEDURE, 2)
+  M(LFD_ACT_PROCEDURE, 2)                                                       \
+  M(LFD_PROGRESS_PAUSE, 2)
 
 /* N(status macro): every status code, for lfd_status_name() round trips. */
 #define LFD_ABI_STATUSES(N)                                                               \

@@ -1,14 +1,23 @@
 """The `lfd` command-line tool, run as a subprocess."""
 
+import csv
 import json
 import os
 import pty
+import shlex
+import signal
 import subprocess
+import time
 import unittest
 
 from _common import CLI, SANITIZED, CliTestCase, run_cli as run, scaled_timeout
 
 ENV = "builtin:point_reach"
+
+
+def configs(*items):
+    """--config K=V for each item (the flag takes one pair)."""
+    return [arg for item in items for arg in ("--config", item)]
 
 
 
@@ -255,6 +264,100 @@ class CliTest(CliTestCase):
         self.assertIn(b"/300 steps", err)
         self.assertIn(b"elapsed", err)
         self.assertIn(b"\r", err)
+
+    def test_ctrl_c_saves_a_checkpoint_that_resumes_bit_for_bit(self):
+        args = ["train", "--algo", "ppo", "--env", ENV, "--steps", "16384", "--eval-episodes",
+                "0"] + configs("steps_per_rollout=512", "num_envs=2", "hidden=128,128", "seed=3")
+        straight = self.path("straight.lfdp")
+        self.assertOk(run(*args, "-o", straight))
+        # --checkpoint-every's first save is the sign that training runs: then Ctrl-C.
+        policy, ckpt = self.path("p.lfdp"), self.path("p.lfdc")
+        proc = subprocess.Popen([CLI] + args + ["-o", policy, "--checkpoint", ckpt,
+                                                "--checkpoint-every", "1024"],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        first = proc.stdout.readline()
+        self.assertIn("saved checkpoint", first)
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=scaled_timeout(120))
+        out = first + out
+        self.assertEqual(proc.returncode, 130, out + err)
+        self.assertIn("interrupted after", out)
+        self.assertIn("stopping at the next resume point", err)
+        self.assertTrue(os.path.exists(policy) and os.path.exists(ckpt))
+        hint = [line for line in out.splitlines() if line.startswith("resume with: lfd ")]
+        self.assertEqual(len(hint), 1, out)
+        # The printed command, run as printed, ends where the whole run ended.
+        resumed = run(*shlex.split(hint[0][len("resume with: lfd "):]))
+        self.assertOk(resumed)
+        with open(policy, "rb") as a, open(straight, "rb") as b:
+            self.assertEqual(a.read(), b.read(), "the resumed run's policy differs")
+
+    def test_checkpoint_every_needs_a_checkpoint_and_eval_ctrl_c_exits_130(self):
+        bad = run("train", "--algo", "ppo", "--env", ENV, "--checkpoint-every", "100",
+                  "-o", self.path("x.lfdp"))
+        self.assertEqual(bad.returncode, 2, bad.stderr)
+        self.assertIn("--checkpoint-every needs --checkpoint", bad.stderr)
+        demos, policy = self.path("d.lfdd"), self.path("p.lfdp")
+        self.assertOk(run("demos", "record", "--env", ENV, "--episodes", "5", "-o", demos))
+        self.assertOk(run("train", "--demos", demos, "--steps", "50", "-o", policy))
+        proc = subprocess.Popen([CLI, "eval", "--policy", policy, "--env", ENV, "--episodes",
+                                 "100000000"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                text=True)
+        time.sleep(1.0)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=scaled_timeout(60))
+        self.assertEqual(proc.returncode, 130, err)
+        self.assertIn("interrupted", err)
+
+    def test_bc_and_vins_write_learning_curves(self):
+        demos = self.path("d.lfdd")
+        self.assertOk(run("demos", "record", "--env", ENV, "--episodes", "20", "--noise", "0.2",
+                          "-o", demos))
+        bc_curve, vins_curve = self.path("bc.csv"), self.path("vins.csv")
+        self.assertOk(run("train", "--algo", "bc", "--demos", demos, "--env", ENV, "--steps",
+                          "400", "--eval-episodes", "0", "-o", self.path("bc.lfdp"),
+                          *configs("batch_size=32", "hidden=16", "curve_file=" + bc_curve,
+                                   "eval_every=100", "eval_episodes=3")))
+        with open(bc_curve) as f:
+            rows = list(csv.DictReader(f))
+        self.assertIn("best_validation_loss", rows[0])
+        steps = [int(r["steps"]) for r in rows]
+        self.assertEqual(steps, sorted(steps))
+        self.assertEqual(steps[-1], 400)
+        self.assertTrue(all(r["train_loss"] != "" for r in rows))
+        self.assertTrue(any(r["eval_return"] != "" for r in rows), "evaluations every 100 steps")
+        self.assertOk(run("train", "--algo", "vins", "--demos", demos, "--env", ENV, "--steps",
+                          "2000", "--eval-episodes", "0", "-o", self.path("vins.lfdp"),
+                          *configs("bc_steps=200", "bc_hidden=16", "value_hidden=16",
+                                   "model_hidden=16", "k=8", "batch_size=32",
+                                   "curve_file=" + vins_curve, "eval_every=500",
+                                   "eval_episodes=2")))
+        with open(vins_curve) as f:
+            rows = list(csv.DictReader(f))
+        stages = [r["stage"] for r in rows]
+        self.assertIn("1", stages)
+        self.assertEqual(stages[-1], "2")
+        self.assertEqual(stages, sorted(stages), "stage 1 (bc) rows, then stage 2")
+        self.assertTrue(all(r["model_loss"] != "" for r in rows if r["stage"] == "2"))
+        self.assertEqual(int(rows[-1]["steps"]), 2200)
+
+    def test_info_shows_layer_widths_and_training_data(self):
+        demos, policy = self.path("d.lfdd"), self.path("p.lfdp")
+        self.assertOk(run("demos", "record", "--env", ENV, "--episodes", "6", "--level", "1",
+                          "-o", demos))
+        self.assertOk(run("train", "--demos", demos, "--steps", "20", "--config", "hidden=24,8",
+                          "-o", policy))
+        info = json.loads(run("info", "--json", policy).stdout)
+        net = info["networks"][0]
+        self.assertEqual(net["name"], "pi")
+        self.assertEqual(net["widths"][1:], [24, 8, 2])
+        self.assertEqual(net["activations"], ["relu", "relu", "identity"])
+        self.assertEqual(sum(n["parameters"] for n in info["networks"]), info["num_parameters"])
+        self.assertIn("6 episodes", info["metadata"]["train_data"])
+        self.assertIn("1: 6", info["metadata"]["train_data"])
+        text = run("info", policy).stdout
+        self.assertIn("-> 24 -> 8 -> 2", text)
+        self.assertIn("trained on   6 episodes", text)
 
 
 if __name__ == "__main__":

@@ -149,6 +149,33 @@ class LearnerTest(unittest.TestCase):
             with learner.export_policy() as policy:  # still consistent and usable
                 self.assertEqual(len(policy.act([0.0, 0.5])), 1)
 
+    def test_progress_names_its_numbers_and_can_pause_at_a_resume_point(self):
+        seen = []
+
+        def pause(p):
+            seen.append(p)
+            return lfd.PROGRESS_PAUSE
+
+        with lfd.Learner("bc", {"patience": 1000000, "hidden": "16", "steps": 10000000}) as learner:
+            learner.add_demonstrations(self.demos)
+            with self.assertRaises(lfd.LFDError) as ctx:
+                learner.train(10000000, progress=pause)
+            self.assertEqual(ctx.exception.status, lfd.E_CANCELLED)
+            self.assertIn("paused at a resume point", ctx.exception.message)
+            self.assertGreaterEqual(len(seen), 2, "a report, then the one at the pause")
+            self.assertEqual(seen[-1].stage, "")
+            self.assertEqual(seen[-1].loss_name, "loss")
+            self.assertEqual(seen[-1].value_name, "best validation loss")
+            # Paused at an epoch's end: the checkpoint trains on like the learner.
+            with tempfile.TemporaryDirectory() as tmp:
+                path = os.path.join(tmp, "paused.lfdc")
+                learner.save_checkpoint(path)
+                with lfd.Learner.load_checkpoint(path) as resumed:
+                    learner.train(500)
+                    resumed.train(500)
+                    with learner.export_policy() as a, resumed.export_policy() as b:
+                        self.assertEqual(a.save_memory(), b.save_memory())
+
     def test_exception_in_progress_propagates(self):
         class Stop(Exception):
             pass

@@ -79,7 +79,10 @@ class EnvCallbacksStruct(_Sized):
 class ProgressStruct(ctypes.Structure):
     _fields_ = [("struct_size", u32), ("reserved", u32), ("done", u64), ("total", u64),
                 ("elapsed_seconds", ctypes.c_double), ("loss", ctypes.c_double),
-                ("value", ctypes.c_double), ("phase", ctypes.c_char_p)]
+                ("value", ctypes.c_double), ("phase", ctypes.c_char_p),
+                # lfd 1.2: read only when struct_size covers them
+                ("stage", ctypes.c_char_p), ("loss_name", ctypes.c_char_p),
+                ("value_name", ctypes.c_char_p)]
 
 
 PROGRESS_FN = ctypes.CFUNCTYPE(i32, ctypes.POINTER(ProgressStruct), ctypes.c_void_p)

@@ -100,3 +100,6 @@ class Progress:
     loss: float
     value: float
     phase: str
+    stage: str = ""       # the learner's stage ("bc", "rl 2/3", ...), "" if one
+    loss_name: str = ""   # what loss is ("critic loss", ...), "" when loss is NaN
+    value_name: str = ""  # what value is ("validation loss", "training return", ...)

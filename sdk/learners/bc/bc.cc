@@ -60,9 +60,21 @@ BcLearner::BcLearner(const Config& cfg) {
   level_weights_ = parse_level_weights(r.get_double_list("level_weights", {}));
   levels_ = r.get_int_list("levels", {}, -1, 1000);
   seed_ = static_cast<uint64_t>(r.get_int("seed", 0, 0, INT64_MAX));
+  curve_opt_ = read_curve_options(r, /*only_if_given=*/true);
   r.finish();
   resolved_ = r.resolved();
   rng_.seed_with(seed_);
+  curve_ = CurveRecorder(curve_opt_, {"train_loss", "validation_loss", "best_validation_loss"});
+}
+
+void BcLearner::record_curve(double train_loss, double validation_loss) {
+  if (!curve_.enabled()) return;
+  CurveRow row;
+  row.steps = steps_;
+  row.values = {train_loss, validation_loss, best_val_};
+  // Evaluations (every eval_every gradient steps) need the env given to
+  // lfd_learner_set_env; without one their cells stay empty.
+  curve_.record(env_, row, [this] { return export_policy(); });
 }
 
 void BcLearner::prepare() {
@@ -282,8 +294,14 @@ void BcLearner::end_epoch(TrainReport& report) {
 TrainReport BcLearner::iterate(uint64_t budget_left, ProgressReporter& progress) {
   prepare();
   started_ = true;
+  progress.set_names("loss", "best validation loss");
   TrainReport report;
   if (sampler_.epoch_done()) sampler_.shuffle(rng_);
+  curve_.resume_clock();
+  struct PauseClock {
+    CurveRecorder& c;
+    ~PauseClock() { c.pause_clock(); }
+  } pause_clock{curve_};
   const nn::Vector start_params = pi_.params();
   const uint64_t start_steps = steps_;
   while (!sampler_.epoch_done() && steps_ < max_steps_ &&
@@ -310,7 +328,13 @@ TrainReport BcLearner::iterate(uint64_t budget_left, ProgressReporter& progress)
     ++epoch_batches_;
     progress.report(steps_, loss, best_val_);
   }
-  if (sampler_.epoch_done()) end_epoch(report);
+  if (sampler_.epoch_done()) {
+    end_epoch(report);
+    record_curve(last_train_loss_, report.validation_loss);
+  } else if (finished() && epoch_batches_ > 0) {
+    // The budget ended mid-epoch: the partial epoch's mean, no validation.
+    record_curve(epoch_loss_sum_ / static_cast<double>(epoch_batches_), NAN);
+  }
   report.finished = finished();
   report.iteration = iteration_;
   report.steps = steps_;
@@ -386,6 +410,7 @@ void BcLearner::describe_state(StateArchive& ar) {
   ar.rng("rng", rng_);
   sampler_.describe(ar, "epoch_order", "epoch_pos");
   if (ar.loading()) best_params_ = best;
+  if (curve_.enabled()) ar.nested("curve.", [&](StateArchive& a) { curve_.describe(a); });
 }
 
 }  // namespace lfd

@@ -12,6 +12,7 @@
 #include "core/normalizer.h"
 #include "core/rng.h"
 #include "data/transitions.h"
+#include "learners/curve.h"
 #include "learners/learner.h"
 #include "nn/adam.h"
 #include "nn/mlp.h"
@@ -34,6 +35,9 @@ class BcLearner : public Learner {
   Loss loss_kind() const { return loss_; }
   // Validation loss of the best parameters so far (NaN before the first epoch).
   double best_validation_loss() const { return best_val_; }
+  // Mean training loss of the last whole epoch (NaN before), and the epochs done.
+  double last_train_loss() const { return last_train_loss_; }
+  uint64_t epochs() const { return iteration_; }
 
  protected:
   void describe_state(StateArchive& ar) override;
@@ -44,6 +48,8 @@ class BcLearner : public Learner {
   double batch_loss(const uint32_t* idx, size_t n, bool train);
   double validation_loss();
   void end_epoch(TrainReport& report);
+  // The learning curve's row after an epoch (or the last, partial one).
+  void record_curve(double train_loss, double validation_loss);
 
   // Config.
   Loss loss_ = Loss::kMse;
@@ -64,6 +70,7 @@ class BcLearner : public Learner {
   std::map<int32_t, double> level_weights_;
   std::vector<int64_t> levels_;  // empty = all
   uint64_t seed_ = 0;
+  CurveOptions curve_opt_;
 
   // State.
   bool prepared_ = false;
@@ -78,6 +85,7 @@ class BcLearner : public Learner {
   uint32_t obs_dim_ = 0;
   nn::Mlp pi_;
   nn::Adam adam_;
+  CurveRecorder curve_;
   nn::Vector log_std_, log_std_grad_;
   nn::Adam adam_log_std_;
   nn::Vector best_params_, best_log_std_;

@@ -241,10 +241,8 @@ void DemoDiceLearner::mean_reward(double* expert, double* other) const {
 
 TrainReport DemoDiceLearner::iterate(uint64_t budget_left, ProgressReporter& progress) {
   prepare();
-  if (curve_.enabled() && env_ == nullptr)
-    fail(LFD_E_STATE, "%s: 'curve_file' is set, and its evaluations need an env "
-         "(lfd_learner_set_env)", kOwner);
   started_ = true;
+  progress.set_names("actor loss", "nu loss");
   curve_.resume_clock();
   uint64_t n = std::min<uint64_t>(1000, max_steps_ - steps_);
   if (budget_left > 0) n = std::min(n, budget_left);
@@ -257,7 +255,7 @@ TrainReport DemoDiceLearner::iterate(uint64_t budget_left, ProgressReporter& pro
       CurveRow row;
       row.steps = steps_;
       row.values = {last_c_loss_, last_nu_loss_, last_actor_loss_};
-      curve_.record(*env_, row, [this] { return export_policy(); });
+      curve_.record(env_, row, [this] { return export_policy(); });
     }
   } catch (...) {
     curve_.pause_clock();

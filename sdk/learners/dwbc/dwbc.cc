@@ -224,10 +224,8 @@ void DwbcLearner::mean_discriminator(double* expert, double* other) {
 
 TrainReport DwbcLearner::iterate(uint64_t budget_left, ProgressReporter& progress) {
   prepare();
-  if (curve_.enabled() && env_ == nullptr)
-    fail(LFD_E_STATE, "%s: 'curve_file' is set, and its evaluations need an env "
-         "(lfd_learner_set_env)", kOwner);
   started_ = true;
+  progress.set_names("policy loss", "discriminator loss");
   curve_.resume_clock();
   uint64_t n = std::min<uint64_t>(1000, max_steps_ - steps_);
   if (budget_left > 0) n = std::min(n, budget_left);
@@ -242,7 +240,7 @@ TrainReport DwbcLearner::iterate(uint64_t budget_left, ProgressReporter& progres
       double de = NAN, dO = NAN;
       mean_discriminator(&de, &dO);
       row.values = {last_policy_loss_, last_d_loss_, de, dO};
-      curve_.record(*env_, row, [this] { return export_policy(); });
+      curve_.record(env_, row, [this] { return export_policy(); });
     }
   } catch (...) {
     curve_.pause_clock();

@@ -111,6 +111,10 @@ uint64_t IrpoLearner::default_budget() const {
   return total;
 }
 
+std::string IrpoLearner::stage_label(const char* phase) const {
+  return std::string(phase) + " " + std::to_string(k_ + 1) + "/" + std::to_string(iterations_);
+}
+
 TrainReport IrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress) {
   (void)budget_left;  // a phase step is one whole rollout, cloning or boost (resume points)
   if (env_ == nullptr)
@@ -171,6 +175,8 @@ TrainReport IrpoLearner::clone(ProgressReporter& progress) {
     fail(LFD_E_STATE, "%s has no demonstrations; call lfd_learner_add_demonstrations first",
          owner_);
   started_ = true;
+  progress.set_stage(stage_label("bc"));
+  progress.set_names("bc loss", "training return");
   // Everything on copies: a failure (or a cancel) leaves the learner as it was.
   std::vector<Dataset> d = {merged(demos_)};
   FreshModel m = build_model(d, set_.bc_init, set_.seed ^ (kCloneSalt * (k_ + 1)));
@@ -207,6 +213,8 @@ TrainReport IrpoLearner::clone(ProgressReporter& progress) {
 TrainReport IrpoLearner::rollout_phase(ProgressReporter& progress) {
   VecEnv& vec = begin_iteration();
   const bool warm = phase_ == Phase::kWarmup;
+  progress.set_stage(stage_label(warm ? "value warm-up" : "rl"));
+  progress.set_names("policy + value loss", "training return");
   const uint64_t alloc = warm ? warmup_budget(k_) : iteration_budget(k_) - warmup_budget(k_);
   // A failed rollout, update or evaluation changes nothing.
   const rl::Collector col_before = collector_;
@@ -272,6 +280,7 @@ TrainReport IrpoLearner::rollout_phase(ProgressReporter& progress) {
 }
 
 TrainReport IrpoLearner::boost(ProgressReporter& progress) {
+  progress.set_stage(stage_label("boost"));
   Dataset d = demos_.front();
   IrpoIterationRow& row = history_.back();
   if (boost_off_) {

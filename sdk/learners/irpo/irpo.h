@@ -81,6 +81,8 @@ class IrpoLearner : public ActorCriticLearner {
 
   uint64_t iteration_budget(uint32_t k) const;
   uint64_t warmup_budget(uint32_t k) const;
+  // "<phase> k/K" for progress reports.
+  std::string stage_label(const char* phase) const;
   TrainReport clone(ProgressReporter& progress);
   TrainReport rollout_phase(ProgressReporter& progress);
   TrainReport boost(ProgressReporter& progress);

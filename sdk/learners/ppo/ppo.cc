@@ -47,6 +47,7 @@ void PpoLearner::prepare() {
 TrainReport PpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress) {
   (void)budget_left;  // an iteration is always one whole rollout (resume points)
   VecEnv& vec = begin_iteration();
+  progress.set_names("policy + value loss", "training return");
 
   // A failed rollout or update changes nothing.
   const rl::Collector col_before = collector_;

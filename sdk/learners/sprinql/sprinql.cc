@@ -467,13 +467,12 @@ double SoftQLearner::critic_loss_for_test(const Rng& rng, std::vector<nn::Vector
 
 TrainReport SoftQLearner::iterate(uint64_t budget_left, ProgressReporter& progress) {
   prepare();
-  if (curve_.enabled() && env_ == nullptr)
-    fail(LFD_E_STATE, "learner '%s': 'curve_file' is set, and its evaluations need an env "
-         "(lfd_learner_set_env)", algorithm().c_str());
   started_ = true;
   TrainReport report;
   const uint64_t chunk = 1000;
   if (!reward_ready_) {
+    progress.set_stage("reference reward");
+    progress.set_names("reward loss", "");
     uint64_t n = std::min<uint64_t>(chunk, reward_opt_.steps - reward_.steps_done());
     if (budget_left > 0) n = std::min(n, budget_left);
     for (uint64_t i = 0; i < n; ++i) {
@@ -483,6 +482,8 @@ TrainReport SoftQLearner::iterate(uint64_t budget_left, ProgressReporter& progre
     if (reward_.finished()) finish_reward();
     report.loss = losses_.reward;
   } else {
+    progress.set_stage(uses_reward() ? "soft-q" : "");
+    progress.set_names("critic loss", "actor loss");
     curve_.resume_clock();
     uint64_t n = std::min<uint64_t>(chunk, max_steps_ - steps_);
     if (budget_left > 0) n = std::min(n, budget_left);
@@ -495,7 +496,7 @@ TrainReport SoftQLearner::iterate(uint64_t budget_left, ProgressReporter& progre
       row.steps = steps_;
       row.values = {losses_.critic, losses_.dm, losses_.rr, losses_.cql, losses_.v0,
                     losses_.actor, temperature()};
-      if (curve_.enabled()) curve_.record(*env_, row, [this] { return export_policy(); });
+      if (curve_.enabled()) curve_.record(env_, row, [this] { return export_policy(); });
     } catch (...) {
       curve_.pause_clock();
       throw;

@@ -75,6 +75,7 @@ rl::PolicyRef TrpoLearner::policy_ref() {
 TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress) {
   (void)budget_left;  // an iteration is always one whole rollout (resume points)
   VecEnv& vec = begin_iteration();
+  progress.set_names("critic loss", "training return");
 
   // A failed rollout or update changes nothing.
   const rl::Collector col_before = collector_;

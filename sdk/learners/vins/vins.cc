@@ -102,8 +102,11 @@ VinsLearner::VinsLearner(const Config& cfg) {
   for (const auto& kv : cfg)
     if (kv.first.rfind("bc_", 0) == 0 && kv.first.size() > 3)
       bc_cfg_[kv.first.substr(3)] = r.get_string(kv.first, "");
+  curve_opt_ = read_curve_options(r, /*only_if_given=*/true);
   r.finish();
   resolved_ = r.resolved();
+  curve_ = CurveRecorder(curve_opt_, {"stage", "bc_train_loss", "bc_best_validation_loss",
+                                      "td_loss", "ns_loss", "model_loss"});
   bc_ = std::make_unique<BcLearner>(bc_cfg_);
   rng_.seed_with(seed_);
 }
@@ -395,11 +398,26 @@ TrainReport VinsLearner::iterate(uint64_t budget_left, ProgressReporter& progres
          kOwner);
   started_ = true;
   TrainReport report;
+  curve_.resume_clock();
+  struct PauseClock {
+    CurveRecorder& c;
+    ~PauseClock() { c.pause_clock(); }
+  } pause_clock{curve_};
   if (!bc_->finished()) {
     // Stage 1: the BC policy (one epoch of the bc learner).
+    progress.set_stage("bc");
+    const uint64_t epochs_before = bc_->epochs();
     report = bc_->iterate(budget_left, progress);
+    if (curve_.enabled() && (bc_->epochs() > epochs_before || bc_->finished())) {
+      CurveRow row;
+      row.steps = steps_done();
+      row.values = {1.0, bc_->last_train_loss(), bc_->best_validation_loss(), NAN, NAN, NAN};
+      curve_.record(env_, row, [this] { return bc_->export_policy(); });
+    }
   } else {
     ensure_prepared();
+    progress.set_stage("value and model");
+    progress.set_names("value loss", "model loss");  // value: td + mu * negative sampling
     const uint64_t chunk = 1000;
     uint64_t n = std::min<uint64_t>(chunk, max_steps_ - steps_);
     if (budget_left > 0) n = std::min(n, budget_left);
@@ -410,6 +428,12 @@ TrainReport VinsLearner::iterate(uint64_t budget_left, ProgressReporter& progres
     ++iteration_;
     report.loss = td_loss_ + mu_ * ns_loss_;
     report.validation_loss = model_loss_;
+    if (curve_.enabled()) {
+      CurveRow row;
+      row.steps = steps_done();
+      row.values = {2.0, NAN, NAN, td_loss_, ns_loss_, model_loss_};
+      curve_.record(env_, row, [this] { return export_policy(); });
+    }
   }
   report.finished = finished();
   report.iteration = iteration_;
@@ -439,6 +463,7 @@ PolicySnapshot VinsLearner::export_policy() const {
 void VinsLearner::describe_state(StateArchive& ar) {
   ar.datasets(demos_);
   describe_nested(*bc_, "bc.", ar);  // its entries prefixed "bc."
+  if (curve_.enabled()) ar.nested("curve.", [&](StateArchive& a) { curve_.describe(a); });
   ar.item("prepared", prepared_);
   if (ar.loading()) {
     started_ = bc_->steps_done() > 0;

@@ -14,6 +14,7 @@
 #include "core/rng.h"
 #include "data/transitions.h"
 #include "learners/bc/bc.h"
+#include "learners/curve.h"
 #include "learners/learner.h"
 #include "policy/vins_shoot.h"
 #include "nn/adam.h"
@@ -98,9 +99,13 @@ class VinsLearner : public Learner {
   std::vector<uint32_t> value_hidden_, model_hidden_;
   nn::Adam::Options adam_opt_;
   uint64_t seed_ = 0;
+  CurveOptions curve_opt_;
 
   // State.
   std::unique_ptr<BcLearner> bc_;
+  // Rows: one per BC epoch (stage 1; evaluations of the BC policy), one per
+  // chunk of value and model steps (stage 2; evaluations of VINS's policy).
+  CurveRecorder curve_;
   bool prepared_ = false;
   VinsShootParams shoot_;
   std::vector<uint32_t> value_idx_, perturb_idx_;

@@ -147,6 +147,8 @@ TrainReport VinsRlLearner::stage(ProgressReporter& progress) {
     return done;
   }
   const Env& env = *env_;
+  progress.set_stage("rl");
+  progress.set_names("value loss", "model loss");  // value: td
   curve_.resume_clock();
   if (!offline_done_) {
     vins_->ensure_prepared();
@@ -158,7 +160,7 @@ TrainReport VinsRlLearner::stage(ProgressReporter& progress) {
       row0.values = {vins_->last_td_loss(), vins_->last_model_loss(),
                      static_cast<double>(vins_->buffer_size())};
       try {
-        curve_.record(env, row0, [this] { return export_policy(); });
+        curve_.record(&env, row0, [this] { return export_policy(); });
       } catch (...) {
         curve_.pause_clock();
         throw;
@@ -258,7 +260,7 @@ TrainReport VinsRlLearner::stage(ProgressReporter& progress) {
   const double td = td_loss_, model = model_loss_;
   row.values = {td, model, static_cast<double>(vins_->buffer_size())};
   try {
-    curve_.record(env, row, [this] { return export_policy(); });
+    curve_.record(&env, row, [this] { return export_policy(); });
   } catch (...) {
     curve_.pause_clock();
     throw;

@@ -157,7 +157,7 @@ TEST(CurveTest, DisabledRecorderWritesNothing) {
   EXPECT_FALSE(rec.enabled());
   auto env = make_env("builtin:point_reach", {});
   int calls = 0;
-  rec.record(*env, make_row(10, 1, 2), [&] {
+  rec.record(env.get(), make_row(10, 1, 2), [&] {
     ++calls;
     return zero_snapshot();
   });
@@ -170,8 +170,8 @@ TEST(CurveTest, WritesHeaderAndRowsWithFixedAndLearnerColumns) {
   o.eval_every = 0;  // training columns only
   CurveRecorder rec(o, {"policy_loss", "approx_kl"});
   auto env = make_env("builtin:point_reach", {});
-  rec.record(*env, make_row(100, 0.125, 1e-7), zero_snapshot);
-  rec.record(*env, make_row(200, -3.5, 1.0 / 3), zero_snapshot);
+  rec.record(env.get(), make_row(100, 0.125, 1e-7), zero_snapshot);
+  rec.record(env.get(), make_row(200, -3.5, 1.0 / 3), zero_snapshot);
   const auto t = table(o.file);
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t[0], kHeader);
@@ -185,7 +185,7 @@ TEST(CurveTest, WritesHeaderAndRowsWithFixedAndLearnerColumns) {
   // A mis-sized row is refused.
   CurveRow r = make_row(300, 1, 2);
   r.values.pop_back();
-  EXPECT_EQ(code_of([&] { rec.record(*env, r, zero_snapshot); }), LFD_E_INVALID_ARGUMENT);
+  EXPECT_EQ(code_of([&] { rec.record(env.get(), r, zero_snapshot); }), LFD_E_INVALID_ARGUMENT);
 }
 
 TEST(CurveTest, NanIsAnEmptyCell) {
@@ -197,7 +197,7 @@ TEST(CurveTest, NanIsAnEmptyCell) {
   CurveRow r;
   r.steps = 5;  // train_return / train_success default to NaN
   r.values = {NAN, 2.0};
-  rec.record(*env, r, zero_snapshot);
+  rec.record(env.get(), r, zero_snapshot);
   const auto t = table(o.file);
   ASSERT_EQ(t.size(), 2u);
   EXPECT_EQ(t[1], (std::vector<std::string>{"5", "0", "", "", "", "", "", "", "", "2"}));
@@ -218,7 +218,7 @@ TEST(CurveTest, EvaluatesExactlyAtTheEvalEveryCrossings) {
   const std::vector<uint64_t> steps = {30, 60, 90, 120, 150, 210, 240, 330, 360, 400};
   std::vector<int> calls_after;
   for (uint64_t s : steps) {
-    rec.record(*env, make_row(s, 1, 2), policy);
+    rec.record(env.get(), make_row(s, 1, 2), policy);
     calls_after.push_back(calls);
   }
   // Crossings of 100, 200, 300, 400 happen at rows 120, 210, 330 and 400.
@@ -251,8 +251,8 @@ TEST(CurveTest, AHostEnvThatCannotBeRemadeGivesEmptyEvalCells) {
     ++calls;
     return zero_snapshot();
   };
-  EXPECT_NO_THROW(rec.record(host, make_row(10, 1, 2), policy));
-  EXPECT_NO_THROW(rec.record(host, make_row(20, 1, 2), policy));
+  EXPECT_NO_THROW(rec.record(&host, make_row(10, 1, 2), policy));
+  EXPECT_NO_THROW(rec.record(&host, make_row(20, 1, 2), policy));
   EXPECT_EQ(calls, 0);  // no env to evaluate in: the policy is not even built
   const auto t = table(o.file);
   ASSERT_EQ(t.size(), 3u);
@@ -272,14 +272,14 @@ TEST(CurveTest, AnUnwritablePathIsAnIoErrorAndALaterCallCanRetry) {
   CurveRecorder rec(o, {"policy_loss", "approx_kl"});
   auto env = make_env("builtin:point_reach", {});
   std::string msg;
-  EXPECT_EQ(code_of([&] { rec.record(*env, make_row(60, 1, 2), zero_snapshot); }, &msg), LFD_E_IO);
+  EXPECT_EQ(code_of([&] { rec.record(env.get(), make_row(60, 1, 2), zero_snapshot); }, &msg), LFD_E_IO);
   EXPECT_NE(msg.find(o.file), std::string::npos) << msg;
   EXPECT_NE(msg.find("No such file"), std::string::npos) << msg;
 
   // Once the folder exists, the next row writes the header too, and the
   // missed evaluation is still due.
   ASSERT_EQ(::mkdir(dir.c_str(), 0755), 0);
-  rec.record(*env, make_row(70, 1, 2), zero_snapshot);
+  rec.record(env.get(), make_row(70, 1, 2), zero_snapshot);
   const auto t = table(o.file);
   ASSERT_EQ(t.size(), 2u);
   EXPECT_EQ(t[0], kHeader);
@@ -300,7 +300,7 @@ TEST(CurveTest, ResumeRewritesTheFileKeepingRowsUpToTheLoadedStep) {
   {
     CurveRecorder rec(o, cols);
     for (uint64_t s = 10; s <= 80; s += 10) {
-      rec.record(*env, make_row(s, s * 0.5, 1), zero_snapshot);
+      rec.record(env.get(), make_row(s, s * 0.5, 1), zero_snapshot);
     }
   }
 
@@ -311,7 +311,7 @@ TEST(CurveTest, ResumeRewritesTheFileKeepingRowsUpToTheLoadedStep) {
   {
     CurveRecorder rec(o, cols);
     for (uint64_t s = 10; s <= 50; s += 10) {
-      rec.record(*env, make_row(s, s * 0.5, 1), zero_snapshot);
+      rec.record(env.get(), make_row(s, s * 0.5, 1), zero_snapshot);
       if (s == 30) save_described(rec, &state, "curve.");
     }
   }
@@ -320,7 +320,7 @@ TEST(CurveTest, ResumeRewritesTheFileKeepingRowsUpToTheLoadedStep) {
     CurveRecorder rec(o, cols);
     load_described(rec, state, "curve.");
     for (uint64_t s = 40; s <= 80; s += 10) {
-      rec.record(*env, make_row(s, s * 0.5, 1), zero_snapshot);
+      rec.record(env.get(), make_row(s, s * 0.5, 1), zero_snapshot);
     }
   }
   EXPECT_EQ(without_wall(o.file), without_wall(full));
@@ -366,7 +366,7 @@ TEST(CurveTest, WallTimeIsKeptAcrossSaveAndLoad) {
   // A paused clock does not move.
   CurveRow first;
   first.steps = 1;
-  rec.record(*env, first, zero_snapshot);
+  rec.record(env.get(), first, zero_snapshot);
   LearnerState st;
   save_described(rec, &st, "");
   ASSERT_EQ(st.doubles.size(), 1u);
@@ -377,7 +377,7 @@ TEST(CurveTest, WallTimeIsKeptAcrossSaveAndLoad) {
   load_described(other, st, "");
   CurveRow r;
   r.steps = 2;
-  other.record(*env, r, zero_snapshot);
+  other.record(env.get(), r, zero_snapshot);
   const auto t = table(o.file);
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t[1][1], "0");
