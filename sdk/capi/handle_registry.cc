@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace lfd::capi {
 namespace {
@@ -97,23 +98,26 @@ void Lease::release() noexcept {
 }
 
 static Slot* check(uintptr_t handle, Kind kind, const char* arg, uint64_t* tag_out) {
-  if (handle == 0) fail(LFD_E_INVALID_HANDLE, "argument '%s' is NULL; expected a %s", arg,
-                        kind_name(kind));
+  if (handle == 0)
+    fail(LFD_E_INVALID_HANDLE, "argument '%s' is NULL; expected %s %s", arg,
+         indefinite_article(kind_name(kind)), kind_name(kind));
   const uint64_t h = handle;
   const uint32_t low = static_cast<uint32_t>(h & 0xFFFFFFu);
   const uint8_t hkind = static_cast<uint8_t>((h >> 24) & 0xFF);
   const uint32_t gen = static_cast<uint32_t>(h >> 32);
   Slot* s = low ? slot_at(low - 1) : nullptr;
   if (!s || hkind == 0 || hkind > 6 || gen == 0)
-    fail(LFD_E_INVALID_HANDLE, "argument '%s' is not an lfd handle; expected a %s", arg,
-         kind_name(kind));
+    fail(LFD_E_INVALID_HANDLE, "argument '%s' is not an lfd handle; expected %s %s", arg,
+         indefinite_article(kind_name(kind)), kind_name(kind));
   if (hkind != static_cast<uint8_t>(kind))
-    fail(LFD_E_INVALID_HANDLE, "argument '%s' is a %s handle; expected a %s", arg,
-         kind_name(static_cast<Kind>(hkind)), kind_name(kind));
+    fail(LFD_E_INVALID_HANDLE, "argument '%s' is %s %s handle; expected %s %s", arg,
+         indefinite_article(kind_name(static_cast<Kind>(hkind))),
+         kind_name(static_cast<Kind>(hkind)), indefinite_article(kind_name(kind)),
+         kind_name(kind));
   const uint64_t want = (static_cast<uint64_t>(gen) << 8) | hkind;
   if (s->tag.load(std::memory_order_acquire) != want)
-    fail(LFD_E_INVALID_HANDLE, "argument '%s' is a %s handle that was already destroyed", arg,
-         kind_name(kind));
+    fail(LFD_E_INVALID_HANDLE, "argument '%s' is %s %s handle that was already destroyed", arg,
+         indefinite_article(kind_name(kind)), kind_name(kind));
   *tag_out = want;
   return s;
 }
@@ -139,8 +143,8 @@ Lease acquire(uintptr_t handle, Kind kind, Access access, const char* arg) {
       s->users.store(0, std::memory_order_release);
     else
       s->users.fetch_sub(1, std::memory_order_release);
-    fail(LFD_E_INVALID_HANDLE, "argument '%s' is a %s handle that was already destroyed", arg,
-         kind_name(kind));
+    fail(LFD_E_INVALID_HANDLE, "argument '%s' is %s %s handle that was already destroyed", arg,
+         indefinite_article(kind_name(kind)), kind_name(kind));
   }
   Lease l;
   l.obj_ = s->object;
@@ -161,8 +165,8 @@ void destroy(uintptr_t handle, Kind kind, const char* arg) {
   // Retire the generation (kind 0 = free) so every later lookup fails.
   if (!s->tag.compare_exchange_strong(tag, want & ~uint64_t{0xFF}, std::memory_order_acq_rel)) {
     s->users.store(0, std::memory_order_release);
-    fail(LFD_E_INVALID_HANDLE, "argument '%s' is a %s handle that was already destroyed", arg,
-         kind_name(kind));
+    fail(LFD_E_INVALID_HANDLE, "argument '%s' is %s %s handle that was already destroyed", arg,
+         indefinite_article(kind_name(kind)), kind_name(kind));
   }
   void* obj = s->object;
   Deleter del = s->deleter;

@@ -30,4 +30,14 @@ std::string trim(const std::string& text) {
   return text.substr(a, b - a + 1);
 }
 
+const char* indefinite_article(const char* noun) {
+  switch (noun == nullptr ? '\0' : noun[0]) {
+    case 'a': case 'e': case 'i': case 'o': case 'u':
+    case 'A': case 'E': case 'I': case 'O': case 'U':
+      return "an";
+    default:
+      return "a";
+  }
+}
+
 }  // namespace lfd

@@ -14,6 +14,9 @@ std::vector<std::string> split(const std::string& text, char sep);
 std::vector<std::string> split_nonempty(const std::string& text, char sep);
 // `text` without leading and trailing spaces and tabs.
 std::string trim(const std::string& text);
+// "an" before a noun that starts with a vowel letter ("an env", "an
+// unknown file"), else "a" ("a dataset"), for messages that name a kind.
+const char* indefinite_article(const char* noun);
 
 }  // namespace lfd
 

@@ -4,6 +4,7 @@
 #include <new>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "data/crc32c.h"
 
 namespace lfd {
@@ -115,8 +116,9 @@ AlignedBuffer open_envelope(const uint8_t* data, size_t size, const char* kind,
                             uint32_t max_format_version, EnvelopeHeader* header) {
   EnvelopeHeader h = read_envelope_header(data, size);
   if (h.kind != kind)
-    fail(LFD_E_FORMAT, "this is a %s file (%s), expected a %s file (%s)", kind_name(h.kind),
-         h.kind.c_str(), kind_name(kind), kind);
+    fail(LFD_E_FORMAT, "this is %s %s file (%s), expected %s %s file (%s)",
+         indefinite_article(kind_name(h.kind)), kind_name(h.kind), h.kind.c_str(),
+         indefinite_article(kind_name(kind)), kind_name(kind), kind);
   if (h.format_version == 0 || h.format_version > max_format_version)
     fail(LFD_E_FORMAT, "%s format version %u is not supported (this lfd reads 1..%u)",
          kind_name(kind), h.format_version, max_format_version);

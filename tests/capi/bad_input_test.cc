@@ -193,7 +193,14 @@ TEST(BadHandles, WrongKindIsRefusedNamingBothKinds) {
   expect_refused(policy_calls(f), f.learner, false, "learner as policy");
   float obs[6] = {0}, act[2];
   EXPECT_LFD_ERR(lfd_policy_act((lfd_policy*)f.env, obs, act), LFD_E_INVALID_HANDLE,
-                 "is a env handle; expected a policy");
+                 "is an env handle; expected a policy");
+  // The article follows the kind (issue 20: "a env handle").
+  struct lfd_env_info info = LFD_ENV_INFO_INIT;
+  EXPECT_LFD_ERR(lfd_env_info((lfd_env*)f.policy, &info), LFD_E_INVALID_HANDLE,
+                 "is a policy handle; expected an env");
+  EXPECT_LFD_ERR(lfd_env_info(nullptr, &info), LFD_E_INVALID_HANDLE, "is NULL; expected an env");
+  EXPECT_LFD_ERR(lfd_env_info((lfd_env*)f.ds, &info), LFD_E_INVALID_HANDLE,
+                 "is a dataset handle; expected an env");
 }
 
 TEST(BadHandles, ForgedPointersAreRefusedNotDereferenced) {

@@ -28,3 +28,19 @@ TEST(TextTest, TrimStripsSpacesAndTabsAtTheEnds) {
 
 }  // namespace
 }  // namespace lfd
+
+namespace lfd {
+namespace {
+
+TEST(TextTest, IndefiniteArticleFollowsTheFirstLetter) {
+  EXPECT_STREQ(indefinite_article("env"), "an");
+  EXPECT_STREQ(indefinite_article("unknown"), "an");
+  EXPECT_STREQ(indefinite_article("Object"), "an");
+  EXPECT_STREQ(indefinite_article("dataset"), "a");
+  EXPECT_STREQ(indefinite_article("vector env"), "a");
+  EXPECT_STREQ(indefinite_article(""), "a");
+  EXPECT_STREQ(indefinite_article(nullptr), "a");
+}
+
+}  // namespace
+}  // namespace lfd

@@ -58,6 +58,9 @@ TEST(Envelope, RejectsWrongKindAndVersions) {
                [&] { open_envelope(img.data(), img.size(), kKindDataset, 5); });
   expect_error(LFD_E_FORMAT, "format version 2 is not supported",
                [&] { open_envelope(img.data(), img.size(), kKindPolicy, 1); });
+  const auto other = seal_envelope("ABCD", 1, p.data(), p.size());
+  expect_error(LFD_E_FORMAT, "this is an unknown file (ABCD), expected a dataset file",
+               [&] { open_envelope(other.data(), other.size(), kKindDataset, 5); });
   const auto v0 = seal_envelope(kKindPolicy, 0, p.data(), p.size());
   expect_error(LFD_E_FORMAT, "format version 0",
                [&] { open_envelope(v0.data(), v0.size(), kKindPolicy, 1); });
