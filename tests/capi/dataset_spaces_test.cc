@@ -197,4 +197,33 @@ TEST(DatasetSpaces, BcOnABoundedDatasetNeverActsOutsideTheBounds) {
   lfd_dataset_destroy(recorded);
 }
 
+// Issue 20: a host-built dataset given its bounds takes squash=tanh (refused,
+// naming the call that gives bounds, without them), and the squashed policy
+// stays inside the bounds.
+TEST(DatasetSpaces, SquashTanhOnAHostBuiltDatasetNeedsAndKeepsItsBounds) {
+  lfd_dataset* recorded = lfd_test::point_reach_demos(20, 0.3f);
+  ASSERT_NE(recorded, nullptr);
+  lfd_dataset* bounded = host_built(recorded, true);
+  lfd_dataset* unbounded = host_built(recorded, false);
+  lfd_config* cfg = nullptr;
+  ASSERT_LFD_OK(lfd_config_create(&cfg));
+  ASSERT_LFD_OK(lfd_config_parse(cfg, "seed=1;hidden=32,32;squash=tanh"));
+  lfd_learner* refused = nullptr;
+  ASSERT_LFD_OK(lfd_learner_create("bc", cfg, &refused));
+  ASSERT_LFD_OK(lfd_learner_add_demonstrations(refused, unbounded));
+  EXPECT_LFD_ERR(lfd_learner_train(refused, 10, nullptr, nullptr), LFD_E_CONFIG,
+                 "lfd_dataset_set_action_bounds");
+  lfd_learner_destroy(refused);
+  // Without bounds the same regression runs past +-1 far from the data
+  // (BcOnABoundedDatasetNeverActsOutsideTheBounds), so this is no accident.
+  lfd_policy* p = lfd_test::train_bc(bounded, 600, "seed=1;hidden=32,32;squash=tanh");
+  ASSERT_NE(p, nullptr);
+  EXPECT_LE(largest_action_far_away(p), 1.0f);
+  lfd_policy_destroy(p);
+  lfd_config_destroy(cfg);
+  lfd_dataset_destroy(unbounded);
+  lfd_dataset_destroy(bounded);
+  lfd_dataset_destroy(recorded);
+}
+
 }  // namespace

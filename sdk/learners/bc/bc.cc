@@ -91,7 +91,9 @@ void BcLearner::prepare() {
          discrete ? "cross_entropy" : "mse or gaussian_nll");
   squash_ = !discrete && (squash_opt_ == "tanh" || (squash_opt_ == "auto" && act_space_.bounded()));
   if (squash_ && !act_space_.bounded())
-    fail(LFD_E_CONFIG, "%s: squash=tanh needs finite action bounds, which the dataset lacks",
+    fail(LFD_E_CONFIG,
+         "%s: squash=tanh needs finite action bounds, which the dataset lacks (give them with "
+         "lfd_dataset_set_action_bounds, or make the dataset with lfd_dataset_create_for_env)",
          kOwner);
 
   Rng rng(seed_);
