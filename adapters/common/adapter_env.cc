@@ -1,6 +1,8 @@
 #include "adapter_env.h"
 
+#include <map>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <string>
 #include <vector>
@@ -19,6 +21,10 @@ void AdapterEnv::set_state(const double*, float*) {
 
 void AdapterEnv::expert_act(const float*, float*) {
   raise(LFD_E_UNSUPPORTED, "%s has no scripted expert", shape().name.c_str());
+}
+
+void AdapterEnv::set_goal(const char*, const double*, uint32_t, float*) {
+  raise(LFD_E_UNSUPPORTED, "%s has no mapping goals", shape().name.c_str());
 }
 
 lfd_status report_current_exception(const char* fn) noexcept {
@@ -46,25 +52,43 @@ namespace {
 // fail the call with LFD_E_CALLBACK, quoting the message set here.
 struct Holder;
 AdapterEnv* self(void* user);
+std::mutex& use_mutex(void* user);
 
+// Each callback holds the env's use mutex, so set_env_goal from another
+// thread never runs inside a step (it gets LFD_E_BUSY instead).
 int32_t cb_reset(uint64_t seed, float* obs, void* user) {
-  return exported(nullptr, [&] { self(user)->reset(seed, obs); });
+  return exported(nullptr, [&] {
+    std::lock_guard<std::mutex> lock(use_mutex(user));
+    self(user)->reset(seed, obs);
+  });
 }
 
 int32_t cb_step(const float* act, float* obs, float* reward, uint32_t* flags, void* user) {
-  return exported(nullptr, [&] { self(user)->step(act, obs, reward, flags); });
+  return exported(nullptr, [&] {
+    std::lock_guard<std::mutex> lock(use_mutex(user));
+    self(user)->step(act, obs, reward, flags);
+  });
 }
 
 int32_t cb_get_state(double* state, void* user) {
-  return exported(nullptr, [&] { self(user)->get_state(state); });
+  return exported(nullptr, [&] {
+    std::lock_guard<std::mutex> lock(use_mutex(user));
+    self(user)->get_state(state);
+  });
 }
 
 int32_t cb_set_state(const double* state, float* obs, void* user) {
-  return exported(nullptr, [&] { self(user)->set_state(state, obs); });
+  return exported(nullptr, [&] {
+    std::lock_guard<std::mutex> lock(use_mutex(user));
+    self(user)->set_state(state, obs);
+  });
 }
 
 int32_t cb_expert(const float* obs, float* act, void* user) {
-  return exported(nullptr, [&] { self(user)->expert_act(obs, act); });
+  return exported(nullptr, [&] {
+    std::lock_guard<std::mutex> lock(use_mutex(user));
+    self(user)->expert_act(obs, act);
+  });
 }
 
 void cb_destroy(void* user);
@@ -83,10 +107,32 @@ struct Holder {
   std::vector<const char*> names;
   std::vector<uint32_t> offsets;
   std::vector<uint32_t> sizes;
+  std::mutex use;
 };
 
+// The envs make_env_handle made, by handle, for set_env_goal. An entry
+// leaves the table before its env is deleted (cb_destroy), under the lock
+// set_env_goal holds while it uses the env.
+std::mutex g_envs_mutex;
+std::map<const lfd_env*, Holder*>& envs() {
+  static auto* t = new std::map<const lfd_env*, Holder*>;
+  return *t;
+}
+
 AdapterEnv* self(void* user) { return static_cast<Holder*>(user)->env.get(); }
-void cb_destroy(void* user) { delete static_cast<Holder*>(user); }
+std::mutex& use_mutex(void* user) { return static_cast<Holder*>(user)->use; }
+void cb_destroy(void* user) {
+  Holder* h = static_cast<Holder*>(user);
+  {
+    std::lock_guard<std::mutex> lock(g_envs_mutex);
+    for (auto it = envs().begin(); it != envs().end(); ++it)
+      if (it->second == h) {
+        envs().erase(it);
+        break;
+      }
+  }
+  delete h;
+}
 
 }  // namespace
 
@@ -129,7 +175,38 @@ void make_env_handle(std::unique_ptr<AdapterEnv> env, lfd_env** out) {
     cb.destroy(user);
     throw AdapterError(rc, msg);
   }
+  try {
+    std::lock_guard<std::mutex> lock(g_envs_mutex);
+    envs()[handle] = static_cast<Holder*>(user);
+  } catch (...) {
+    lfd_env_destroy(handle);
+    throw;
+  }
   *out = handle;
+}
+
+void set_env_goal(lfd_env* env, const char* made_by, const char* name, const double* values,
+                  uint32_t n, float* obs) {
+  if (env == nullptr) raise(LFD_E_INVALID_HANDLE, "argument 'env' is NULL; expected an env");
+  {
+    std::lock_guard<std::mutex> lock(g_envs_mutex);
+    auto it = envs().find(env);
+    if (it != envs().end()) {
+      Holder* h = it->second;
+      std::unique_lock<std::mutex> use(h->use, std::try_to_lock);
+      if (!use.owns_lock())
+        raise(LFD_E_BUSY, "env '%s' is in use by another call (one thread at a time per handle)",
+              h->env->shape().name.c_str());
+      h->env->set_goal(name, values, n, obs);
+      return;
+    }
+  }
+  // Not ours: a valid env of another kind, or no env at all.
+  struct lfd_env_info info = LFD_ENV_INFO_INIT;
+  const lfd_status rc = lfd_env_info(env, &info);
+  if (rc != LFD_OK) throw AdapterError(rc, lfd_last_error());
+  raise(LFD_E_UNSUPPORTED, "env '%s' was not made by %s; only its envs have mapping goals",
+        info.name, made_by);
 }
 
 }  // namespace lfd_adapter

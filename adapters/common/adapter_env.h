@@ -49,6 +49,10 @@ class AdapterEnv {
   virtual void get_state(double* state);
   virtual void set_state(const double* state, float* obs);
   virtual void expert_act(const float* obs, float* act);
+  // Sets the mapping's goal `name` to n values (adapter_goals.h's
+  // Goals::set) and, when obs is not NULL, writes the observation with it.
+  // Default: LFD_E_UNSUPPORTED (a task, not a mapping).
+  virtual void set_goal(const char* name, const double* values, uint32_t n, float* obs);
 };
 
 // Fills *cb for env and returns the callbacks' user pointer, which now owns
@@ -57,8 +61,17 @@ class AdapterEnv {
 void* fill_callbacks(std::unique_ptr<AdapterEnv> env, lfd_env_callbacks* cb);
 
 // Wraps env as an lfd_env through lfd_env_create_callbacks. On failure env
-// is destroyed and AdapterError carries liblfd's message.
+// is destroyed and AdapterError carries liblfd's message. The handle is
+// remembered (until the env is destroyed) for set_env_goal.
 void make_env_handle(std::unique_ptr<AdapterEnv> env, lfd_env** out);
+
+// AdapterEnv::set_goal on the env behind `env`, an lfd_env that this
+// library's make_env_handle made. LFD_E_INVALID_HANDLE (NULL, destroyed or
+// not an env), LFD_E_UNSUPPORTED (an env made otherwise: `made_by` names
+// the call that makes the right kind), LFD_E_BUSY (an lfd call on the env
+// is running on another thread), and set_goal's own errors.
+void set_env_goal(lfd_env* env, const char* made_by, const char* name, const double* values,
+                  uint32_t n, float* obs);
 
 // Runs body for an exported call: LFD_OK, or the status of the exception it
 // threw with its message (prefixed with "fn: " unless fn is NULL) set

@@ -42,6 +42,13 @@ void MappedEnv::on_reset(lfd_adapter::Rng& rng) {
     for (int i = 0; i < m_->nq; ++i) d_->qpos[i] += rng.uniform(-reset_noise_, reset_noise_);
     for (int i = 0; i < m_->nv; ++i) d_->qvel[i] += rng.uniform(-reset_noise_, reset_noise_);
   }
+  mapping_.sample_goals(rng);
+  mapping_.begin_episode();
+}
+
+void MappedEnv::set_goal(const char* name, const double* values, uint32_t n, float* obs) {
+  mapping_.goals().set(name, values, n);
+  if (obs != nullptr) observe(obs);
 }
 
 void MappedEnv::apply_action(const float* act) { mapping_.apply(act, d_); }

@@ -23,13 +23,21 @@ class MappedEnv : public MjEnv {
 
   const Mapping& mapping() const { return mapping_; }
   const mjData* data() const { return d_; }
+  void set_goal(const char* name, const double* values, uint32_t n, float* obs) override;
 
  protected:
+  // After the reset noise: the `uniform` goals are drawn, the success
+  // streak restarts.
   void on_reset(lfd_adapter::Rng& rng) override;
   void apply_action(const float* act) override;
   void before_physics() override;
   void evaluate(const float* act, float* reward, uint32_t* end_flags) override;
   void observe(float* obs) override;
+  // The mapping's success streak and goals (Mapping::state_dim).
+  uint32_t extra_state_dim() const override { return mapping_.state_dim(); }
+  void get_extra_state(double* out) const override { mapping_.get_state(out); }
+  void set_extra_state(const double* in) override { mapping_.set_state(in); }
+  void check_extra_state(const double* in) const override { mapping_.check_state(in); }
 
  private:
   Mapping mapping_;

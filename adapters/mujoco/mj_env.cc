@@ -221,6 +221,7 @@ void MjEnv::set_state(const double* state, float* obs) {
     if (!std::isfinite(state[i]))
       raise(LFD_E_NUMERIC, "%s: state[%u] is %g; every value must be finite",
             shape_.name.c_str(), i, state[i]);
+  check_extra_state(state + (shape_.state_dim - extra_state_dim()));
   const double* p = state;
   d_->time = *p++;
   for (int i = 0; i < m_->nq; ++i) d_->qpos[i] = *p++;

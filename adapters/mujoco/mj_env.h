@@ -79,6 +79,9 @@ class MjEnv : public lfd_adapter::AdapterEnv {
   virtual uint32_t extra_state_dim() const { return 0; }
   virtual void get_extra_state(double* out) const {}
   virtual void set_extra_state(const double* in) {}
+  // Throws for extra state set_extra_state would refuse; called by
+  // set_state before anything changes.
+  virtual void check_extra_state(const double* in) const {}
 
   // Guarded mj_forward (for set_state and tasks that need derived
   // quantities mid-hook).

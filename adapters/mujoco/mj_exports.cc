@@ -57,25 +57,12 @@ void need(const void* p, const char* name) {
   if (p == nullptr) raise(LFD_E_INVALID_ARGUMENT, "argument '%s' is NULL", name);
 }
 
-// Marks a recorder busy for the length of one call.
-class Use {
- public:
-  explicit Use(const void* h) : h_(h), r_(internal::acquire(h)) {}
-  ~Use() { internal::release(h_); }
-  Use(const Use&) = delete;
-  Use& operator=(const Use&) = delete;
-  Recorder* operator->() const { return r_; }
-
- private:
-  const void* h_;
-  Recorder* r_;
-};
-
 }  // namespace
 }  // namespace lfd_mujoco
 
 using lfd_adapter::exported;
 using lfd_adapter::Options;
+using lfd_adapter::RecorderUse;
 using namespace lfd_mujoco;  // NOLINT: the exported bodies only
 
 extern "C" {
@@ -125,6 +112,15 @@ LFD_MUJOCO_API lfd_status lfd_mujoco_env_attach(struct mjModel_* model, struct m
   });
 }
 
+LFD_MUJOCO_API lfd_status lfd_mujoco_env_set_goal(lfd_env* env, const char* name,
+                                                  const double* values, uint32_t n,
+                                                  float* obs_out) {
+  return exported("lfd_mujoco_env_set_goal", [&] {
+    lfd_adapter::set_env_goal(env, "lfd_mujoco_env_attach or lfd_mujoco_env_create_from_file",
+                              name, values, n, obs_out);
+  });
+}
+
 LFD_MUJOCO_API lfd_status lfd_mujoco_recorder_create(const struct mjModel_* model,
                                                      struct mjData_* data, const char* mapping,
                                                      const lfd_config* cfg, lfd_dataset* ds,
@@ -136,33 +132,37 @@ LFD_MUJOCO_API lfd_status lfd_mujoco_recorder_create(const struct mjModel_* mode
     need(out, "out");
     Options opts = Options::from_config(cfg);
     opts.set_owner("mujoco recorder");
-    auto rec = std::make_unique<Recorder>(model, data, mapping, opts, ds);
+    std::unique_ptr<lfd_adapter::Recorder> rec = make_recorder(model, data, mapping, opts, ds);
     opts.finish();
-    *out = static_cast<lfd_mujoco_recorder*>(internal::add(std::move(rec)));
+    *out = static_cast<lfd_mujoco_recorder*>(lfd_adapter::add_recorder(std::move(rec), 'M'));
   });
 }
 
 LFD_MUJOCO_API lfd_status lfd_mujoco_recorder_begin(lfd_mujoco_recorder* rec,
                                                     int32_t quality_level) {
-  return exported("lfd_mujoco_recorder_begin", [&] { Use(rec)->begin(quality_level); });
+  return exported("lfd_mujoco_recorder_begin", [&] { RecorderUse(rec)->begin(quality_level); });
 }
 
 LFD_MUJOCO_API lfd_status lfd_mujoco_recorder_step(lfd_mujoco_recorder* rec, const float* act,
                                                    float* reward_out, uint32_t* end_flags_out) {
   return exported("lfd_mujoco_recorder_step",
-                  [&] { Use(rec)->step(act, reward_out, end_flags_out); });
+                  [&] { RecorderUse(rec)->step(act, reward_out, end_flags_out); });
 }
 
 LFD_MUJOCO_API lfd_status lfd_mujoco_recorder_end(lfd_mujoco_recorder* rec,
                                                   uint32_t end_flags) {
-  return exported("lfd_mujoco_recorder_end", [&] { Use(rec)->end(end_flags); });
+  return exported("lfd_mujoco_recorder_end", [&] { RecorderUse(rec)->end(end_flags); });
+}
+
+LFD_MUJOCO_API lfd_status lfd_mujoco_recorder_set_goal(lfd_mujoco_recorder* rec,
+                                                       const char* name, const double* values,
+                                                       uint32_t n) {
+  return exported("lfd_mujoco_recorder_set_goal",
+                  [&] { RecorderUse(rec)->set_goal(name, values, n); });
 }
 
 LFD_MUJOCO_API lfd_status lfd_mujoco_recorder_destroy(lfd_mujoco_recorder* rec) {
-  return exported("lfd_mujoco_recorder_destroy", [&] {
-    if (rec == nullptr) return;
-    internal::remove(rec);  // the returned owner destroys it here
-  });
+  return exported("lfd_mujoco_recorder_destroy", [&] { lfd_adapter::destroy_recorder(rec); });
 }
 
 }  // extern "C"

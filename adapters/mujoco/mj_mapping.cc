@@ -86,7 +86,21 @@ int resolve(const mjModel* m, int type, const std::string& name, int line) {
   bad(line, msg);
 }
 
-ObjRef parse_obj(const mjModel* m, const std::string& tok, int line) {
+std::string where(int line) { return format("mapping line %d", line); }
+
+// An object token; goal:NAME / const:NAME only where `goals` is given.
+ObjRef parse_obj(const mjModel* m, const lfd_adapter::Goals* goals, const std::string& tok,
+                 int line) {
+  if (lfd_adapter::Goals::is_ref(tok)) {
+    if (goals == nullptr)
+      bad(line, format("'%s' has no velocity or orientation; a goal or constant is a point for "
+                       "pos, relpos and distance",
+                       tok.c_str()));
+    ObjRef r;
+    r.type = ObjRef::kGoal;
+    r.id = goals->find_ref(tok, where(line));
+    return r;
+  }
   const size_t colon = tok.find(':');
   const std::string kind = colon == std::string::npos ? "" : tok.substr(0, colon);
   ObjRef r;
@@ -97,20 +111,11 @@ ObjRef parse_obj(const mjModel* m, const std::string& tok, int line) {
   } else if (kind == "geom") {
     r.type = mjOBJ_GEOM;
   } else {
-    bad(line, format("'%s' is not an object; write body:NAME, site:NAME or geom:NAME",
-                     tok.c_str()));
+    bad(line, format("'%s' is not an object; write body:NAME, site:NAME or geom:NAME%s",
+                     tok.c_str(), goals ? " (or goal:NAME, const:NAME)" : ""));
   }
   r.id = resolve(m, r.type, tok.substr(colon + 1), line);
   return r;
-}
-
-bool is_axes(const std::string& t) {
-  if (t.empty() || t.size() > 3) return false;
-  for (size_t i = 0; i < t.size(); ++i) {
-    if (t[i] != 'x' && t[i] != 'y' && t[i] != 'z') return false;
-    if (t.find(t[i]) != i) return false;  // repeated
-  }
-  return true;
 }
 
 double parse_number(const std::string& t, int line, const char* what) {
@@ -135,10 +140,21 @@ const double* obj_pos(const mjData* d, const ObjRef& r) {
   }
 }
 
+// The position of r over the axes: out[k] for axis axes.axis[k].
+void point(const mjData* d, const lfd_adapter::Goals* goals, const ObjRef& r,
+           const lfd_adapter::Axes& axes, double* out) {
+  if (r.type == ObjRef::kGoal) {
+    goals->point(static_cast<size_t>(r.id), axes, out);
+    return;
+  }
+  const double* p = obj_pos(d, r);
+  for (int k = 0; k < axes.n; ++k) out[k] = p[axes.axis[k]];
+}
+
 // Parses a quantity at tok[*pos]. `scalar`: the context needs one value
 // (list quantities take one name, and a vector needs one axis).
-Quantity parse_quantity(const mjModel* m, const std::vector<std::string>& tok, size_t* pos,
-                        bool scalar, int line) {
+Quantity parse_quantity(const mjModel* m, const lfd_adapter::Goals& goals,
+                        const std::vector<std::string>& tok, size_t* pos, bool scalar, int line) {
   size_t p = *pos;
   if (p >= tok.size()) bad(line, "a quantity is missing (qpos, qvel, sensor, pos, ...)");
   Quantity q;
@@ -148,14 +164,20 @@ Quantity parse_quantity(const mjModel* m, const std::vector<std::string>& tok, s
     if (p >= tok.size()) bad(line, format("'%s' needs %s", word.c_str(), what));
     return tok[p++];
   };
+  bool axes_given = false;
   auto take_axes = [&] {
-    if (p < tok.size() && is_axes(tok[p])) {
-      const std::string& a = tok[p++];
-      q.n_axes = static_cast<int>(a.size());
-      for (int i = 0; i < q.n_axes; ++i) q.axes[i] = a[i] - 'x';
+    if (p < tok.size() && lfd_adapter::is_axes(tok[p])) {
+      q.axes = lfd_adapter::parse_axes(tok[p++]);
+      axes_given = true;
     }
-    q.size = static_cast<uint32_t>(q.n_axes);
+    q.size = static_cast<uint32_t>(q.axes.n);
   };
+  // A goal or constant as a point: 3 values, or one per axis selected.
+  auto check_goal = [&](const ObjRef& r) {
+    if (r.type == ObjRef::kGoal)
+      goals.check_point(static_cast<size_t>(r.id), q.axes, where(line));
+  };
+  q.goals = &goals;
   if (word == "qpos" || word == "qvel") {
     q.kind = word == "qpos" ? Quantity::kQpos : Quantity::kQvel;
     do {
@@ -177,20 +199,34 @@ Quantity parse_quantity(const mjModel* m, const std::vector<std::string>& tok, s
     if (scalar) bad(line, "'ctrl' is not a scalar; use it in an obs line");
   } else if (word == "time") {
     q.kind = Quantity::kTime;
-  } else if (word == "pos" || word == "linvel" || word == "angvel") {
-    q.kind = word == "pos" ? Quantity::kPos
-             : word == "linvel" ? Quantity::kLinVel : Quantity::kAngVel;
-    q.a = parse_obj(m, need("an object (body:NAME, site:NAME, geom:NAME)"), line);
+  } else if (word == "pos") {
+    q.kind = Quantity::kPos;
+    q.a = parse_obj(m, &goals, need("an object (body:NAME, site:NAME, geom:NAME, goal:NAME)"),
+                    line);
+    take_axes();
+    if (q.a.type == ObjRef::kGoal && !axes_given &&
+        goals.size(static_cast<size_t>(q.a.id)) != 3) {
+      q.whole_goal = true;  // a goal of other than 3 values: all of them, in order
+      q.size = goals.size(static_cast<size_t>(q.a.id));
+    } else {
+      check_goal(q.a);
+    }
+  } else if (word == "linvel" || word == "angvel") {
+    q.kind = word == "linvel" ? Quantity::kLinVel : Quantity::kAngVel;
+    q.a = parse_obj(m, nullptr, need("an object (body:NAME, site:NAME, geom:NAME)"), line);
     take_axes();
   } else if (word == "quat") {
     q.kind = Quantity::kQuat;
-    q.a = parse_obj(m, need("an object (body:NAME, site:NAME, geom:NAME)"), line);
+    q.a = parse_obj(m, nullptr, need("an object (body:NAME, site:NAME, geom:NAME)"), line);
     q.size = 4;
   } else if (word == "relpos" || word == "distance") {
     q.kind = word == "relpos" ? Quantity::kRelPos : Quantity::kDistance;
-    q.a = parse_obj(m, need("two objects"), line);
-    q.b = parse_obj(m, need("two objects"), line);
-    if (q.kind == Quantity::kRelPos) take_axes();
+    q.a = parse_obj(m, &goals, need("two objects"), line);
+    q.b = parse_obj(m, &goals, need("two objects"), line);
+    take_axes();
+    if (q.kind == Quantity::kDistance) q.size = 1;
+    check_goal(q.a);
+    check_goal(q.b);
   } else {
     bad(line, format("unknown quantity '%s'; expected qpos, qvel, sensor, ctrl, time, pos, "
                      "quat, linvel, angvel, relpos or distance",
@@ -271,21 +307,27 @@ void Quantity::eval(const mjModel* m, const mjData* d, double* out) const {
       out[0] = d->time;
       return;
     case kPos: {
-      const double* p = obj_pos(d, a);
-      for (int i = 0; i < n_axes; ++i) out[i] = p[axes[i]];
+      if (whole_goal) {
+        const double* v = goals->value(static_cast<size_t>(a.id));
+        for (uint32_t i = 0; i < size; ++i) out[i] = v[i];
+        return;
+      }
+      point(d, goals, a, axes, out);
       return;
     }
     case kRelPos: {
-      const double* pa = obj_pos(d, a);
-      const double* pb = obj_pos(d, b);
-      for (int i = 0; i < n_axes; ++i) out[i] = pb[axes[i]] - pa[axes[i]];
+      double pa[3], pb[3];
+      point(d, goals, a, axes, pa);
+      point(d, goals, b, axes, pb);
+      for (int i = 0; i < axes.n; ++i) out[i] = pb[i] - pa[i];
       return;
     }
     case kDistance: {
-      const double* pa = obj_pos(d, a);
-      const double* pb = obj_pos(d, b);
-      const double dx = pb[0] - pa[0], dy = pb[1] - pa[1], dz = pb[2] - pa[2];
-      out[0] = std::sqrt(dx * dx + dy * dy + dz * dz);
+      double pa[3], pb[3], s = 0.0;
+      point(d, goals, a, axes, pa);
+      point(d, goals, b, axes, pb);
+      for (int i = 0; i < axes.n; ++i) s += (pb[i] - pa[i]) * (pb[i] - pa[i]);
+      out[0] = std::sqrt(s);
       return;
     }
     case kQuat: {
@@ -305,14 +347,14 @@ void Quantity::eval(const mjModel* m, const mjData* d, double* out) const {
       double v[6];
       mj_objectVelocity(m, d, a.type, a.id, v, 0);
       const int base = kind == kLinVel ? 3 : 0;
-      for (int i = 0; i < n_axes; ++i) out[i] = v[base + axes[i]];
+      for (int i = 0; i < axes.n; ++i) out[i] = v[base + axes.axis[i]];
       return;
     }
   }
 }
 
 double Quantity::scalar(const mjModel* m, const mjData* d) const {
-  double v[7];  // scalars come from quantities of at most 7 values
+  double v[7];  // scalars come from quantities of at most 7 values (size 1 here)
   eval(m, d, v);
   return v[0];
 }
@@ -373,7 +415,7 @@ void Mapping::parse_line(const std::vector<std::string>& tok, int line) {
     const std::string& field = tok[1];
     p = 2;
     ObsPart part;
-    part.q = parse_quantity(m_, tok, &p, false, line);
+    part.q = parse_quantity(m_, *goals_, tok, &p, false, line);
     expect_end(tok, p, line);
     if (!fields_.empty() && fields_.back().name == field) {
       // Adjacent lines with one field name make one field.
@@ -424,28 +466,27 @@ void Mapping::parse_line(const std::vector<std::string>& tok, int line) {
       p = 3;
       if (p >= tok.size()) bad(line, "'velocity' needs an object and an axis");
       t.q.kind = Quantity::kPos;
-      t.q.a = parse_obj(m_, tok[p++], line);
-      if (p >= tok.size() || tok[p].size() != 1 || !is_axes(tok[p]))
+      t.q.a = parse_obj(m_, nullptr, tok[p++], line);
+      if (p >= tok.size() || tok[p].size() != 1 || !lfd_adapter::is_axes(tok[p]))
         bad(line, "'velocity' needs one axis (x, y or z) after the object");
-      t.q.n_axes = 1;
-      t.q.axes[0] = tok[p++][0] - 'x';
+      t.q.axes = lfd_adapter::parse_axes(tok[p++]);
       t.q.size = 1;
       t.slot = static_cast<int>(reward_.size());
     } else if (term == "when") {
       t.kind = RewardTerm::kWhen;
       p = 3;
-      t.q = parse_quantity(m_, tok, &p, true, line);
+      t.q = parse_quantity(m_, *goals_, tok, &p, true, line);
       t.cond = parse_condition(tok, &p, line);
     } else {
       t.kind = RewardTerm::kValue;
-      t.q = parse_quantity(m_, tok, &p, true, line);
+      t.q = parse_quantity(m_, *goals_, tok, &p, true, line);
     }
     expect_end(tok, p, line);
     reward_.push_back(t);
   } else if (key == "terminate" || key == "success") {
     Check c;
     c.line = line;
-    c.q = parse_quantity(m_, tok, &p, true, line);
+    c.q = parse_quantity(m_, *goals_, tok, &p, true, line);
     c.cond = parse_condition(tok, &p, line);
     expect_end(tok, p, line);
     (key == "terminate" ? terminate_ : success_).push_back(c);
@@ -460,9 +501,13 @@ void Mapping::parse_line(const std::vector<std::string>& tok, int line) {
       bad(line, format("frame_skip is given again (first on line %d)", frame_skip_line_));
     frame_skip_line_ = line;
     frame_skip_ = static_cast<int>(parse_int(tok[1], line, "frame_skip", 1, 1000));
+  } else if (key == "const" || key == "goal") {
+    goals_->parse(tok, where(line));
+  } else if (key == "success_hold") {
+    hold_.parse(tok, where(line));
   } else {
     bad(line, format("unknown keyword '%s'; expected obs, action, reward, terminate, success, "
-                     "horizon or frame_skip",
+                     "success_hold, const, goal, horizon or frame_skip",
                      key.c_str()));
   }
 }
@@ -515,13 +560,34 @@ float Mapping::reward(const mjData* d, const float* act) const {
   return static_cast<float>(r);
 }
 
-uint32_t Mapping::end_flags(const mjData* d) const {
+uint32_t Mapping::end_flags(const mjData* d) {
   uint32_t flags = 0;
   for (const Check& c : terminate_)
     if (c.cond.holds(c.q.scalar(m_, d))) flags |= LFD_END_TERMINATED;
-  for (const Check& c : success_)
-    if (c.cond.holds(c.q.scalar(m_, d))) flags |= LFD_END_SUCCESS | LFD_END_TERMINATED;
+  if (!success_.empty()) {
+    bool any = false;
+    for (const Check& c : success_) any = any || c.cond.holds(c.q.scalar(m_, d));
+    if (hold_.update(any)) flags |= LFD_END_SUCCESS | LFD_END_TERMINATED;
+  }
   return flags;
+}
+
+void Mapping::get_state(double* out) const {
+  if (hold_.state_dim() > 0) hold_.get_state(out);
+  goals_->get_state(out + hold_.state_dim());
+}
+
+void Mapping::check_state(const double* in) const {
+  lfd_adapter::SuccessHold hold = hold_;
+  if (hold.state_dim() > 0) hold.set_state(in);
+  lfd_adapter::Goals goals = *goals_;
+  goals.set_state(in + hold_.state_dim());
+}
+
+void Mapping::set_state(const double* in) {
+  check_state(in);
+  if (hold_.state_dim() > 0) hold_.set_state(in);
+  goals_->set_state(in + hold_.state_dim());
 }
 
 }  // namespace lfd_mujoco

@@ -14,16 +14,21 @@
 #include <mujoco/mujoco.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "adapter_env.h"
+#include "adapter_goals.h"
+#include "adapter_rng.h"
 
 namespace lfd_mujoco {
 
-// A thing in the model with a world position: body:NAME, site:NAME, geom:NAME.
+// A thing with a world position: body:NAME, site:NAME, geom:NAME in the
+// model, or a mapping's goal:NAME / const:NAME (adapter_goals.h).
 struct ObjRef {
-  int type = mjOBJ_BODY;  // mjOBJ_BODY, mjOBJ_SITE or mjOBJ_GEOM
+  static constexpr int kGoal = -2;  // type of a goal or constant; id indexes the Goals
+  int type = mjOBJ_BODY;            // mjOBJ_BODY, mjOBJ_SITE, mjOBJ_GEOM or kGoal
   int id = -1;
 };
 
@@ -39,14 +44,15 @@ struct Quantity {
     kLinVel,    // world linear velocity of a (axes)
     kAngVel,    // world angular velocity of a (axes)
     kRelPos,    // position of b minus position of a (axes)
-    kDistance,  // |pos b - pos a|
+    kDistance,  // |pos b - pos a| over the axes
     kTime,      // d->time
   };
   Kind kind = kTime;
   ObjRef a, b;
   std::vector<int> idx;
-  int axes[3] = {0, 1, 2};
-  int n_axes = 3;
+  lfd_adapter::Axes axes;
+  bool whole_goal = false;  // kPos of a goal without axes: all its values
+  const lfd_adapter::Goals* goals = nullptr;  // for goal references
   uint32_t size = 1;
   std::string text;  // as written, for messages
 
@@ -85,6 +91,7 @@ class Mapping {
   // Parses `text` and resolves it against m. Throws AdapterError:
   // LFD_E_FORMAT ("mapping line N: ...") or LFD_E_INVALID_ARGUMENT (NULL).
   Mapping(const char* text, const mjModel* m);
+  Mapping(Mapping&&) = default;
 
   uint32_t obs_dim() const { return obs_dim_; }
   uint32_t act_dim() const { return static_cast<uint32_t>(actuators_.size()); }
@@ -98,6 +105,10 @@ class Mapping {
   uint32_t horizon() const { return horizon_; }
   int frame_skip() const { return frame_skip_; }
   bool has_success() const { return !success_.empty(); }
+  // The mapping's constants and goals (`const`, `goal` lines).
+  lfd_adapter::Goals& goals() { return *goals_; }
+  const lfd_adapter::Goals& goals() const { return *goals_; }
+  uint32_t success_hold() const { return hold_.steps(); }
 
   // ---- runtime: no allocation ----
   void observe(const mjData* d, float* obs) const;
@@ -109,8 +120,20 @@ class Mapping {
   // The reward of the transition since the last snapshot, for action act.
   float reward(const mjData* d, const float* act) const;
   // LFD_END_TERMINATED (a terminate check holds) | LFD_END_SUCCESS (a
-  // success check holds; success also ends the episode, as TERMINATED).
-  uint32_t end_flags(const mjData* d) const;
+  // success check has held on success_hold steps running; success also ends
+  // the episode, as TERMINATED). Counts the step for success_hold.
+  uint32_t end_flags(const mjData* d);
+  // A new episode: the success streak restarts.
+  void begin_episode() { hold_.reset(); }
+  // Draws the `goal NAME uniform` goals (env reset).
+  void sample_goals(lfd_adapter::Rng& rng) { goals_->sample(rng); }
+  // The mapping's share of an env state: the success streak (when
+  // success_hold > 1), then the goals' values.
+  uint32_t state_dim() const { return hold_.state_dim() + goals_->state_dim(); }
+  void get_state(double* out) const;
+  void set_state(const double* in);
+  // Throws what set_state would throw, changing nothing.
+  void check_state(const double* in) const;
 
  private:
   struct ObsPart {
@@ -122,6 +145,9 @@ class Mapping {
   void parse_line(const std::vector<std::string>& tok, int line);
 
   const mjModel* m_;
+  // On the heap: quantities keep a pointer to it, which a move keeps valid.
+  std::unique_ptr<lfd_adapter::Goals> goals_ = std::make_unique<lfd_adapter::Goals>();
+  lfd_adapter::SuccessHold hold_;
   std::vector<ObsPart> obs_;
   std::vector<lfd_adapter::Field> fields_;
   uint32_t obs_dim_ = 0;

@@ -183,6 +183,103 @@ TEST_F(MappingTest, AllActuatorsUnlimitedBoundsAndCtrlObservation) {
   EXPECT_TRUE(twist.low().empty());
 }
 
+// Issue 20: constants and goals observed and measured to, distances over
+// chosen axes, success held for N steps, goals as state.
+TEST_F(MappingTest, GoalsConstantsAxesAndHeldSuccess) {
+  Mapping map(
+      "const bias 1 2\n"
+      "goal aim 1 0 1.1\n"
+      "goal spot uniform 0 1 -1 -0.5\n"
+      "obs b pos const:bias\n"
+      "obs g pos goal:aim xz\n"
+      "obs s pos goal:spot\n"
+      "obs to relpos site:tip goal:aim x\n"
+      "action push\n"
+      "reward -1 distance site:tip goal:aim xy\n"
+      "reward -2 distance site:tip goal:spot xy\n"
+      "success distance site:tip goal:aim x below 0.05\n"
+      "success_hold 3\n",
+      m_);
+  EXPECT_EQ(map.obs_dim(), 2u + 2u + 2u + 1u);
+  EXPECT_EQ(map.success_hold(), 3u);
+  EXPECT_EQ(map.state_dim(), 1u + 3u + 2u);  // streak, aim, spot (not the constant)
+  const int tip = mj_name2id(m_, mjOBJ_SITE, "tip");
+  const double* p = d_->site_xpos + 3 * tip;
+  float obs[7];
+  map.observe(d_, obs);
+  EXPECT_EQ(obs[0], 1.0f);
+  EXPECT_EQ(obs[1], 2.0f);
+  EXPECT_FLOAT_EQ(obs[2], 1.0f);   // aim x
+  EXPECT_FLOAT_EQ(obs[3], 1.1f);   // aim z
+  EXPECT_FLOAT_EQ(obs[4], 0.5f);   // spot: the centre of its box until drawn
+  EXPECT_FLOAT_EQ(obs[5], -0.75f);
+  EXPECT_FLOAT_EQ(obs[6], static_cast<float>(1.0 - p[0]));
+  const float act[1] = {0};
+  // spot is 2-D: its values pair with the axes x, y.
+  const double expect = -std::hypot(p[0] - 1.0, p[1]) - 2 * std::hypot(p[0] - 0.5, p[1] + 0.75);
+  EXPECT_NEAR(map.reward(d_, act), expect, 1e-6);
+  // Goals drawn from a seed: the same seed, the same goal; inside the box.
+  lfd_adapter::Rng r1(9), r2(9), r3(10);
+  map.sample_goals(r1);
+  map.observe(d_, obs);
+  const float s0 = obs[4], s1 = obs[5];
+  EXPECT_GE(s0, 0.0f);
+  EXPECT_LE(s0, 1.0f);
+  EXPECT_LE(s1, -0.5f);
+  map.sample_goals(r3);
+  map.observe(d_, obs);
+  EXPECT_NE(obs[4], s0);
+  map.sample_goals(r2);
+  map.observe(d_, obs);
+  EXPECT_EQ(obs[4], s0);
+  // Held success: the tip's x is far from aim's; set aim onto it.
+  EXPECT_EQ(map.end_flags(d_), 0u);
+  const double on[3] = {p[0], 5, 5};  // only x is measured
+  map.goals().set("aim", on, 3);
+  map.begin_episode();
+  EXPECT_EQ(map.end_flags(d_), 0u);
+  EXPECT_EQ(map.end_flags(d_), 0u);
+  EXPECT_EQ(map.end_flags(d_), LFD_END_SUCCESS | LFD_END_TERMINATED);
+  double state[6];
+  map.get_state(state);
+  EXPECT_EQ(state[0], 3.0);
+  EXPECT_EQ(state[1], p[0]);
+  // Setting goals: the errors of Goals::set, nothing changed by them.
+  const double two[2] = {0, 0};
+  auto status_of = [&](const char* name, const double* v, uint32_t n) {
+    try {
+      map.goals().set(name, v, n);
+    } catch (const AdapterError& e) {
+      return e.status();
+    }
+    return LFD_OK;
+  };
+  EXPECT_EQ(status_of("bias", two, 2), LFD_E_UNSUPPORTED);
+  EXPECT_EQ(status_of("aim", two, 2), LFD_E_DIMENSION);
+  EXPECT_EQ(status_of("nope", two, 2), LFD_E_NOT_FOUND);
+  map.get_state(state);
+  EXPECT_EQ(state[1], p[0]);
+}
+
+TEST_F(MappingTest, GoalLinesAreChecked) {
+  EXPECT_NE(refuse("obs a pos goal:g\naction push\n").find("'goal:g' is not declared"),
+            std::string::npos);
+  EXPECT_NE(refuse("goal g 1 2\nobs a relpos site:tip goal:g\naction push\n")
+                .find("line 2: goal:g has 2 values"),
+            std::string::npos);
+  EXPECT_NE(refuse("goal g 1 2 3\nobs a linvel goal:g\naction push\n").find("a point"),
+            std::string::npos);
+  EXPECT_NE(refuse("const c 1\nconst c 2\nobs a pos const:c\naction push\n")
+                .find("already declared"),
+            std::string::npos);
+  EXPECT_NE(refuse("obs a qpos slider\naction push\nsuccess_hold 0\n").find("success_hold"),
+            std::string::npos);
+  EXPECT_NE(refuse("obs a qpos slider\naction push\nsuccess distance site:tip body:target xq "
+                   "below 1\n")
+                .find("line 3"),
+            std::string::npos);
+}
+
 TEST_F(MappingTest, ClosestNames) {
   const std::vector<std::string> c = closest_names("torsoo", {"torso", "thigh", "foot"}, 3);
   ASSERT_FALSE(c.empty());
