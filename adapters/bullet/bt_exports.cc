@@ -9,7 +9,9 @@
 #include "adapter_env.h"
 #include "adapter_error.h"
 #include "adapter_options.h"
+#include "adapter_recorder.h"
 #include "attached_env.h"
+#include "bt_recorder.h"
 #include "bt_tasks.h"
 
 namespace lfd_bullet {
@@ -36,6 +38,27 @@ std::unique_ptr<BtTask> make_task(const std::string& name, lfd_adapter::Options&
       lfd_adapter::create_task(tasks(), "bullet", name, opts);
   return std::unique_ptr<BtTask>(static_cast<BtTask*>(env.release()));
 }
+
+namespace {
+
+// The host's world behind a void*. Every Bullet world derives from
+// btDynamicsWorld by single inheritance, so the pointer converts as is; only
+// the discrete (rigid-body) family (discrete, soft-rigid, multibody, soft-
+// and deformable-multibody) can be stepped and inspected the way the
+// attached env and the recorder do.
+btDiscreteDynamicsWorld* as_world(void* world) {
+  if (world == nullptr) lfd_adapter::raise(LFD_E_INVALID_ARGUMENT, "argument 'world' is NULL");
+  const int type = static_cast<btDynamicsWorld*>(world)->getWorldType();
+  if (type != BT_DISCRETE_DYNAMICS_WORLD && type != BT_SOFT_RIGID_DYNAMICS_WORLD &&
+      type != BT_SOFT_MULTIBODY_DYNAMICS_WORLD && type != BT_DEFORMABLE_MULTIBODY_DYNAMICS_WORLD)
+    lfd_adapter::raise(LFD_E_INVALID_ARGUMENT,
+                       "argument 'world' is a Bullet world of type %d; expected a "
+                       "btDiscreteDynamicsWorld or btMultiBodyDynamicsWorld",
+                       type);
+  return static_cast<btDiscreteDynamicsWorld*>(static_cast<btDynamicsWorld*>(world));
+}
+
+}  // namespace
 
 }  // namespace lfd_bullet
 
@@ -78,28 +101,73 @@ LFD_BULLET_API lfd_status lfd_bullet_env_create(const char* task, const lfd_conf
 LFD_BULLET_API lfd_status lfd_bullet_env_attach(void* world, const char* mapping,
                                                 const lfd_config* cfg, lfd_env** out) {
   return lfd_adapter::exported("lfd_bullet_env_attach", [&] {
-    if (world == nullptr) lfd_adapter::raise(LFD_E_INVALID_ARGUMENT, "argument 'world' is NULL");
+    btDiscreteDynamicsWorld* w = lfd_bullet::as_world(world);
     if (mapping == nullptr)
       lfd_adapter::raise(LFD_E_INVALID_ARGUMENT, "argument 'mapping' is NULL");
     if (out == nullptr) lfd_adapter::raise(LFD_E_INVALID_ARGUMENT, "argument 'out' is NULL");
-    // Every Bullet world derives from btDynamicsWorld by single inheritance,
-    // so the pointer converts as is; only the discrete (rigid-body) family
-    // (discrete, soft-rigid, multibody, soft- and deformable-multibody)
-    // can be stepped and inspected the way the attached env does.
-    const int type = static_cast<btDynamicsWorld*>(world)->getWorldType();
-    if (type != BT_DISCRETE_DYNAMICS_WORLD && type != BT_SOFT_RIGID_DYNAMICS_WORLD &&
-        type != BT_SOFT_MULTIBODY_DYNAMICS_WORLD && type != BT_DEFORMABLE_MULTIBODY_DYNAMICS_WORLD)
-      lfd_adapter::raise(LFD_E_INVALID_ARGUMENT,
-                         "argument 'world' is a Bullet world of type %d; expected a "
-                         "btDiscreteDynamicsWorld or btMultiBodyDynamicsWorld",
-                         type);
     lfd_adapter::Options opts = lfd_adapter::Options::from_config(cfg);
     opts.set_owner("bullet:attached");
-    std::unique_ptr<lfd_adapter::AdapterEnv> env = lfd_bullet::make_attached_env(
-        static_cast<btDiscreteDynamicsWorld*>(static_cast<btDynamicsWorld*>(world)), mapping, opts);
+    std::unique_ptr<lfd_adapter::AdapterEnv> env = lfd_bullet::make_attached_env(w, mapping, opts);
     opts.finish();
     lfd_adapter::make_env_handle(std::move(env), out);
   });
+}
+
+LFD_BULLET_API lfd_status lfd_bullet_env_set_goal(lfd_env* env, const char* name,
+                                                  const double* values, uint32_t n,
+                                                  float* obs_out) {
+  return lfd_adapter::exported("lfd_bullet_env_set_goal", [&] {
+    lfd_adapter::set_env_goal(env, "lfd_bullet_env_attach", name, values, n, obs_out);
+  });
+}
+
+LFD_BULLET_API lfd_status lfd_bullet_recorder_create(void* world, const char* mapping,
+                                                     const lfd_config* cfg, lfd_dataset* ds,
+                                                     lfd_bullet_recorder** out) {
+  return lfd_adapter::exported("lfd_bullet_recorder_create", [&] {
+    btDiscreteDynamicsWorld* w = lfd_bullet::as_world(world);
+    if (mapping == nullptr)
+      lfd_adapter::raise(LFD_E_INVALID_ARGUMENT, "argument 'mapping' is NULL");
+    if (out == nullptr) lfd_adapter::raise(LFD_E_INVALID_ARGUMENT, "argument 'out' is NULL");
+    lfd_adapter::Options opts = lfd_adapter::Options::from_config(cfg);
+    opts.set_owner("bullet recorder");
+    std::unique_ptr<lfd_adapter::Recorder> rec = lfd_bullet::make_recorder(w, mapping, opts, ds);
+    opts.finish();
+    *out = static_cast<lfd_bullet_recorder*>(lfd_adapter::add_recorder(std::move(rec), 'B'));
+  });
+}
+
+LFD_BULLET_API lfd_status lfd_bullet_recorder_begin(lfd_bullet_recorder* rec,
+                                                    int32_t quality_level) {
+  return lfd_adapter::exported("lfd_bullet_recorder_begin", [&] {
+    lfd_adapter::RecorderUse(rec)->begin(quality_level);
+  });
+}
+
+LFD_BULLET_API lfd_status lfd_bullet_recorder_step(lfd_bullet_recorder* rec, const float* act,
+                                                   float* reward_out, uint32_t* end_flags_out) {
+  return lfd_adapter::exported("lfd_bullet_recorder_step", [&] {
+    lfd_adapter::RecorderUse(rec)->step(act, reward_out, end_flags_out);
+  });
+}
+
+LFD_BULLET_API lfd_status lfd_bullet_recorder_end(lfd_bullet_recorder* rec,
+                                                  uint32_t end_flags) {
+  return lfd_adapter::exported("lfd_bullet_recorder_end",
+                               [&] { lfd_adapter::RecorderUse(rec)->end(end_flags); });
+}
+
+LFD_BULLET_API lfd_status lfd_bullet_recorder_set_goal(lfd_bullet_recorder* rec,
+                                                       const char* name, const double* values,
+                                                       uint32_t n) {
+  return lfd_adapter::exported("lfd_bullet_recorder_set_goal", [&] {
+    lfd_adapter::RecorderUse(rec)->set_goal(name, values, n);
+  });
+}
+
+LFD_BULLET_API lfd_status lfd_bullet_recorder_destroy(lfd_bullet_recorder* rec) {
+  return lfd_adapter::exported("lfd_bullet_recorder_destroy",
+                               [&] { lfd_adapter::destroy_recorder(rec); });
 }
 
 }  // extern "C"

@@ -26,7 +26,11 @@ class Line {
     return tok_[i];
   }
   [[noreturn]] void fail(const std::string& msg) const {
-    raise(LFD_E_FORMAT, "mapping line %d ('%s'): %s", n_, joined().c_str(), msg.c_str());
+    raise(LFD_E_FORMAT, "%s: %s", where().c_str(), msg.c_str());
+  }
+  // "mapping line 3 ('goal g 1 2')": the prefix of every message.
+  std::string where() const {
+    return lfd_adapter::format("mapping line %d ('%s')", n_, joined().c_str());
   }
   void expect_size(size_t min, size_t max, const char* usage) const {
     if (tok_.size() < min || tok_.size() > max) fail(std::string("expected: ") + usage);
@@ -65,6 +69,36 @@ class Line {
       fail("bad body index in '" + s + "'");
     r.index = static_cast<int>(v);
     return r;
+  }
+  // An optional axis selection at token i (default xyz), the last token.
+  lfd_adapter::Axes axes_at(size_t i) const {
+    if (i >= tok_.size()) return lfd_adapter::Axes();
+    if (!lfd_adapter::is_axes(tok_[i]))
+      fail("expected an axis selection such as x, xy or xyz, got '" + tok_[i] + "'");
+    if (i + 1 < tok_.size()) fail("unexpected '" + tok_[i + 1] + "' at the end of the line");
+    return lfd_adapter::parse_axes(tok_[i]);
+  }
+  // A target at token i: three numbers x y z, goal:NAME / const:NAME, or a
+  // body; *next receives the index of the token after it.
+  Target target(size_t i, const lfd_adapter::Goals& goals, size_t* next) const {
+    const std::string& s = at(i, "a target (x y z, goal:NAME, const:NAME or a body)");
+    Target t;
+    if (lfd_adapter::Goals::is_ref(s)) {
+      t.kind = Target::kGoal;
+      t.goal = goals.find_ref(s, where());
+      *next = i + 1;
+    } else if (s.compare(0, 4, "obj:") == 0 || s.compare(0, 5, "user:") == 0) {
+      t.kind = Target::kBody;
+      t.body = body(i);
+      *next = i + 1;
+    } else {
+      t.kind = Target::kPoint;
+      t.point[0] = number(i, "the point's x");
+      t.point[1] = number(i + 1, "the point's y");
+      t.point[2] = number(i + 2, "the point's z");
+      *next = i + 3;
+    }
+    return t;
   }
   int axis(size_t i) const {
     const std::string& s = at(i, "an axis (x, y or z)");
@@ -117,10 +151,10 @@ void parse_quantity(const Line& l, const std::string& s, Quantity* q, int* compo
     l.fail("a condition needs one component, as in " + base + ".z");
 }
 
-void read_point(const Line& l, size_t first, double* p) {
-  p[0] = l.number(first, "the point's x");
-  p[1] = l.number(first + 1, "the point's y");
-  p[2] = l.number(first + 2, "the point's z");
+// A goal target must be a point over the axes (3 values, or one per axis).
+void check_target(const Line& l, const Target& t, const lfd_adapter::Axes& axes,
+                  const lfd_adapter::Goals& goals) {
+  if (t.kind == Target::kGoal) goals.check_point(static_cast<size_t>(t.goal), axes, l.where());
 }
 
 }  // namespace
@@ -128,6 +162,8 @@ void read_point(const Line& l, size_t first, double* p) {
 uint32_t obs_size(const ObsTerm& t) {
   if (t.component >= 0) return 1;
   switch (t.quantity) {
+    case Quantity::kGoal:
+      return t.goal_size;
     case Quantity::kQuat:
       return 4;
     case Quantity::kJointPos:
@@ -178,6 +214,12 @@ Mapping parse_mapping(const std::string& text) {
         t.name = tokens.size() == 6
                      ? tokens[5]
                      : lfd_adapter::format("joint:%d:%d.%s", t.multibody, t.link, q.c_str());
+      } else if (lfd_adapter::Goals::is_ref(tokens[1])) {
+        l.expect_size(2, 3, "obs goal:<name>|const:<name> [field name]");
+        t.quantity = Quantity::kGoal;
+        t.goal = m.goals.find_ref(tokens[1], l.where());
+        t.goal_size = m.goals.size(static_cast<size_t>(t.goal));
+        t.name = tokens.size() == 3 ? tokens[2] : tokens[1];
       } else {
         l.expect_size(3, 4, "obs <body> <quantity> [name]");
         t.body = l.body(1);
@@ -235,11 +277,16 @@ Mapping parse_mapping(const std::string& text) {
         r.kind = RewardKind::kCtrl;
         r.weight = l.number(2, "the weight");
       } else if (k == "distance") {
-        l.expect_size(7, 7, "reward distance <body> <x> <y> <z> <weight>");
+        const char* usage = "reward distance <body> <x y z | goal:NAME | const:NAME | body> "
+                            "<weight> [axes]";
+        l.expect_size(5, 8, usage);
         r.kind = RewardKind::kDistance;
         r.body = l.body(2);
-        read_point(l, 3, r.point);
-        r.weight = l.number(6, "the weight");
+        size_t next = 0;
+        r.target = l.target(3, m.goals, &next);
+        r.weight = l.number(next, "the weight");
+        r.axes = l.axes_at(next + 1);
+        check_target(l, r.target, r.axes, m.goals);
       } else {
         l.fail("expected alive, distance or ctrl, got '" + k + "'");
       }
@@ -259,17 +306,58 @@ Mapping parse_mapping(const std::string& text) {
       t.value = l.number(4, "the value");
       m.terminations.push_back(t);
     } else if (kw == "success") {
-      l.expect_size(6, 6, "success <body> <x> <y> <z> <radius>");
+      l.expect_size(4, 7,
+                    "success <body> <x y z | goal:NAME | const:NAME | body> <radius> [axes]");
       SuccessTerm s;
       s.line = l.number();
       s.body = l.body(1);
-      read_point(l, 2, s.point);
-      s.radius = l.number(5, "the radius");
+      size_t next = 0;
+      s.target = l.target(2, m.goals, &next);
+      s.radius = l.number(next, "the radius");
       if (s.radius <= 0) l.fail("the radius must be positive");
+      s.axes = l.axes_at(next + 1);
+      check_target(l, s.target, s.axes, m.goals);
       m.successes.push_back(s);
+    } else if (kw == "reset_noise") {
+      NoiseTerm n;
+      n.line = l.number();
+      if (l.at(1, "a body or 'joint'") == "joint") {
+        l.expect_size(6, 6, "reset_noise joint <multibody> <link> pos|vel <half width>");
+        n.multibody = l.integer(2, "the multibody index", 0, 1000000);
+        n.link = l.integer(3, "the link index", 0, 1000000);
+        const std::string& q = l.at(4, "pos or vel");
+        if (q == "pos")
+          n.kind = NoiseTerm::kJointPos;
+        else if (q == "vel")
+          n.kind = NoiseTerm::kJointVel;
+        else
+          l.fail("expected pos or vel for a joint, got '" + q + "'");
+        n.scale = l.number(5, "the half width");
+      } else {
+        l.expect_size(4, 5, "reset_noise <body> pos|vel|angvel <half width> [axes]");
+        n.body = l.body(1);
+        const std::string& q = l.at(2, "pos, vel or angvel");
+        if (q == "pos")
+          n.kind = NoiseTerm::kPos;
+        else if (q == "vel")
+          n.kind = NoiseTerm::kVel;
+        else if (q == "angvel")
+          n.kind = NoiseTerm::kAngVel;
+        else
+          l.fail("expected pos, vel or angvel, got '" + q + "'");
+        n.scale = l.number(3, "the half width");
+        n.axes = l.axes_at(4);
+      }
+      if (!(n.scale >= 0 && n.scale <= 100)) l.fail("the half width must be in [0, 100]");
+      m.noise.push_back(n);
+    } else if (kw == "const" || kw == "goal") {
+      m.goals.parse(tokens, l.where());
+    } else if (kw == "success_hold") {
+      m.hold.parse(tokens, l.where());
     } else {
       l.fail("unknown keyword '" + kw +
-             "'; expected timestep, substeps, horizon, obs, action, reward, terminate or success");
+             "'; expected timestep, substeps, horizon, obs, action, reward, terminate, success, "
+             "success_hold, reset_noise, const or goal");
     }
   }
   if (m.obs.empty()) raise(LFD_E_FORMAT, "mapping: no 'obs' line; at least one is needed");

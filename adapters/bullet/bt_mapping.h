@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "adapter_goals.h"
+
 namespace lfd_bullet {
 
 // A body: the index in the world's collision-object array, or the first
@@ -20,7 +22,7 @@ struct BodyRef {
   std::string text;  // as written ("obj:3", "user:7")
 };
 
-enum class Quantity { kPos, kQuat, kVel, kAngVel, kJointPos, kJointVel };
+enum class Quantity { kPos, kQuat, kVel, kAngVel, kJointPos, kJointVel, kGoal };
 
 struct ObsTerm {
   BodyRef body;        // rigid-body terms
@@ -28,8 +30,20 @@ struct ObsTerm {
   int link = -1;
   Quantity quantity = Quantity::kPos;
   int component = -1;  // 0..2 for ".x/.y/.z" (pos, vel, angvel), -1 = all
+  int goal = -1;       // kGoal: index in Mapping::goals
+  uint32_t goal_size = 0;
   std::string name;    // field name
   int line = 0;
+};
+
+// What a distance is measured to: a fixed point, a goal or constant, or
+// another body's position.
+struct Target {
+  enum Kind { kPoint, kGoal, kBody };
+  Kind kind = kPoint;
+  double point[3] = {0, 0, 0};
+  int goal = -1;
+  BodyRef body;
 };
 
 enum class ActionKind { kForce, kTorque, kVelocity, kHingeMotor, kJointTorque };
@@ -50,9 +64,10 @@ enum class RewardKind { kAlive, kDistance, kCtrl };
 
 struct RewardTerm {
   RewardKind kind = RewardKind::kAlive;
-  BodyRef body;
-  double point[3] = {0, 0, 0};
-  double weight = 0;  // alive: the value per step
+  BodyRef body;            // distance: from this body's position
+  Target target;           // to this
+  lfd_adapter::Axes axes;  // over these axes
+  double weight = 0;       // alive: the value per step
   int line = 0;
 };
 
@@ -67,8 +82,23 @@ struct TerminateTerm {
 
 struct SuccessTerm {
   BodyRef body;
-  double point[3] = {0, 0, 0};
+  Target target;
+  lfd_adapter::Axes axes;
   double radius = 0;
+  int line = 0;
+};
+
+// `reset_noise`: uniform noise U(-scale, scale) added at reset to the start
+// state's position, velocity or angular velocity of a body (the axes
+// chosen), or to a multibody joint's position or velocity.
+struct NoiseTerm {
+  enum Kind { kPos, kVel, kAngVel, kJointPos, kJointVel };
+  Kind kind = kPos;
+  BodyRef body;
+  int multibody = -1;
+  int link = -1;
+  lfd_adapter::Axes axes;
+  double scale = 0;
   int line = 0;
 };
 
@@ -81,6 +111,9 @@ struct Mapping {
   std::vector<RewardTerm> rewards;
   std::vector<TerminateTerm> terminations;
   std::vector<SuccessTerm> successes;
+  std::vector<NoiseTerm> noise;
+  lfd_adapter::Goals goals;        // `const` and `goal` lines
+  lfd_adapter::SuccessHold hold;   // `success_hold`
 };
 
 // Values in the observation of one term.

@@ -150,6 +150,29 @@ void WorldBodies::get(double* out) const {
   }
 }
 
+int64_t WorldBodies::rigid_offset(const btRigidBody* b) const {
+  for (size_t i = 0; i < rigid_.size(); ++i)
+    if (rigid_[i] == b) return static_cast<int64_t>(kBodyState * i);
+  return -1;
+}
+
+int64_t WorldBodies::joint_offset(const btMultiBody* target, int link, bool velocity) const {
+  int64_t off = static_cast<int64_t>(kBodyState * rigid_.size());
+  for (const btMultiBody* mb : multi_) {
+    if (!mb->hasFixedBase()) off += kBaseState;
+    if (mb == target) {
+      for (int l = 0; l < link; ++l) off += mb->getLink(l).m_posVarCount;
+      if (velocity) {
+        for (int l = link; l < mb->getNumLinks(); ++l) off += mb->getLink(l).m_posVarCount;
+        for (int l = 0; l < link; ++l) off += mb->getLink(l).m_dofCount;
+      }
+      return off;
+    }
+    off += mb->getNumPosVars() + mb->getNumDofs();
+  }
+  return -1;
+}
+
 void WorldBodies::clear_contact_caches(btCollisionObject* obj) {
   if (obj == nullptr || obj->getBroadphaseHandle() == nullptr) return;
   world_->getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(
@@ -157,7 +180,25 @@ void WorldBodies::clear_contact_caches(btCollisionObject* obj) {
   world_->updateSingleAabb(obj);
 }
 
+void WorldBodies::check(const double* in) const {
+  for (size_t i = 0; i < rigid_.size(); ++i) {
+    in += 3;
+    take_basis(in, i);
+    in += 6;
+  }
+  for (size_t i = 0; i < multi_.size(); ++i) {
+    const btMultiBody* mb = multi_[i];
+    if (!mb->hasFixedBase()) {
+      in += 3;
+      take_rotation(in, i);
+      in += 6;
+    }
+    in += mb->getNumPosVars() + mb->getNumDofs();
+  }
+}
+
 void WorldBodies::set(const double* in) {
+  check(in);  // a bad rotation anywhere changes no body
   for (size_t i = 0; i < rigid_.size(); ++i) {
     btRigidBody* b = rigid_[i];
     btTransform t;

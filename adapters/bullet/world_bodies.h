@@ -46,12 +46,22 @@ class WorldBodies {
   // AABBs updated, and the contact caches (persistent manifolds) of these
   // bodies' pairs dropped, so that the same state always gives the same
   // continuation. Throws AdapterError(LFD_E_INVALID_ARGUMENT) for a matrix
-  // that is not a rotation or a zero quaternion.
+  // that is not a rotation or a zero quaternion, before changing any body.
   void set(const double* in);
+  // Throws what set() would throw for `in`, changing nothing.
+  void check(const double* in) const;
 
   // False if any body's position, rotation or velocity is non-finite, or a
   // position or velocity is beyond the bounds. Allocation-free.
   bool healthy(double max_position, double max_velocity) const;
+
+  // Where a body's values start in get()'s state: the rigid body b's
+  // position (then rotation, velocity, angular velocity at +3, +12, +15),
+  // or -1 when b is not a dynamic body of the world.
+  int64_t rigid_offset(const btRigidBody* b) const;
+  // The first position (velocity = false) or velocity value of a multibody
+  // link's joint, or -1 when mb is not one of the world's multibodies.
+  int64_t joint_offset(const btMultiBody* mb, int link, bool velocity) const;
 
   const std::vector<btRigidBody*>& rigid() const { return rigid_; }
   const std::vector<btMultiBody*>& multi() const { return multi_; }

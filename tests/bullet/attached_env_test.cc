@@ -11,51 +11,12 @@
 #include <memory>
 #include <string>
 
+#include "bullet/bullet_test_util.h"
 #include "lfd/lfd_bullet.h"
 
 namespace {
 
-// A host's world: a ground plane (object 0), a ball (object 1, user index
-// 42) and a pendulum bob (object 2) on a hinge to the world (constraint 0).
-struct HostWorld {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  btStaticPlaneShape plane{btVector3(0, 0, 1), 0};
-  btSphereShape sphere{0.1f};
-  std::unique_ptr<btRigidBody> ground, ball, bob;
-  std::unique_ptr<btHingeConstraint> hinge;
-
-  HostWorld() {
-    world.setGravity(btVector3(0, 0, -9.81f));
-    ground = std::make_unique<btRigidBody>(0.0f, nullptr, &plane);
-    btVector3 inertia;
-    sphere.calculateLocalInertia(1.0f, inertia);
-    ball = std::make_unique<btRigidBody>(1.0f, nullptr, &sphere, inertia);
-    bob = std::make_unique<btRigidBody>(1.0f, nullptr, &sphere, inertia);
-    btTransform t;
-    t.setIdentity();
-    t.setOrigin(btVector3(0, 0, 0.1f));
-    ball->setWorldTransform(t);
-    ball->setUserIndex(42);
-    t.setOrigin(btVector3(5, 0, 1.5f));
-    bob->setWorldTransform(t);
-    world.addRigidBody(ground.get());
-    world.addRigidBody(ball.get());
-    world.addRigidBody(bob.get());
-    // The bob hangs 0.5 m below a pivot at (5, 0, 2), swinging about y.
-    hinge = std::make_unique<btHingeConstraint>(*bob, btVector3(0, 0, 0.5f), btVector3(0, 1, 0));
-    world.addConstraint(hinge.get());
-  }
-  ~HostWorld() {
-    world.removeConstraint(hinge.get());
-    world.removeRigidBody(bob.get());
-    world.removeRigidBody(ball.get());
-    world.removeRigidBody(ground.get());
-  }
-};
+using lfd_bullet_test::HostWorld;
 
 const char* kMapping =
     "timestep 0.005\n"

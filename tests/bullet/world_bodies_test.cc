@@ -73,7 +73,10 @@ TEST(WorldBodies, SetThenGetRoundTrips) {
   // A matrix that is not a rotation is refused; a slightly skewed one is
   // re-orthonormalized.
   s[18 + 3] = 2;
+  s[0] = 7;  // a's x: a comes first, and must not move when b's rotation is refused
   EXPECT_THROW(bodies.set(s.data()), lfd_adapter::AdapterError);
+  EXPECT_FLOAT_EQ(w.a->getWorldTransform().getOrigin().x(), 0.0f);
+  s[0] = 0;
   s[18 + 3] = 0.001;
   bodies.set(s.data());
   bodies.get(back.data());
