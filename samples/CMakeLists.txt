@@ -29,6 +29,24 @@ foreach(src ${LFD_SAMPLES})
   endif()
 endforeach()
 
+# The Bullet host (C++: Bullet is a C++ library): links its own Bullet (the same
+# shared libraries liblfd_bullet uses, so the world it passes is the adapter's kind),
+# liblfd_bullet (attach, recorder) and liblfd.
+if(TARGET lfd_bullet)
+  find_package(Bullet QUIET CONFIG)
+  add_executable(sample_bullet_host ${CMAKE_CURRENT_SOURCE_DIR}/bullet_host.cc)
+  set_target_properties(sample_bullet_host PROPERTIES OUTPUT_NAME bullet_host
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin BUILD_RPATH "${CMAKE_BINARY_DIR}/lib"
+    CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_compile_options(sample_bullet_host PRIVATE -Wall -Wextra -Werror -pedantic)
+  # Bullet's headers are SYSTEM: they do not pass -Wpedantic -Werror.
+  target_include_directories(sample_bullet_host SYSTEM PRIVATE
+    ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+  target_link_libraries(sample_bullet_host PRIVATE lfd_bullet lfd
+    ${LFD_BULLET_BulletDynamics_LIBRARY} ${LFD_BULLET_BulletCollision_LIBRARY}
+    ${LFD_BULLET_LinearMath_LIBRARY})
+endif()
+
 # The samples that exist since 1.0, built once more from the 1.0 header
 # (tests/abi/v1_0/include, frozen) and run by tests/abi against today's library:
 # a host built at 1.0 keeps working.
