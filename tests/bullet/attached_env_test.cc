@@ -8,8 +8,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "bullet/bullet_test_util.h"
 #include "lfd/lfd_bullet.h"
@@ -243,6 +246,39 @@ TEST(AttachedEnv, MultibodyJointTorque) {
     EXPECT_EQ(lfd_env_destroy(env), LFD_OK);
   }
   world.removeMultiBody(&mb);
+}
+
+// Every "Example" mapping of docs/envs/bullet.md attaches to the world it
+// describes (the ball is collision object 1, user index 42) and runs.
+TEST(AttachedEnvDoc, TheExamplesOfTheDocsWork) {
+  std::ifstream doc(std::string(LFD_TEST_DATA_DIR) + "/../../docs/envs/bullet.md");
+  ASSERT_TRUE(doc.good());
+  std::stringstream all;
+  all << doc.rdbuf();
+  const std::string text = all.str();
+  int examples = 0;
+  for (size_t at = text.find("Example —"); at != std::string::npos;
+       at = text.find("Example —", at + 1)) {
+    const size_t open = text.find("```\n", at);
+    const size_t close = text.find("```", open + 4);
+    ASSERT_NE(close, std::string::npos);
+    const std::string mapping = text.substr(open + 4, close - open - 4);
+    HostWorld h;
+    lfd_env* env = attach(&h.world, mapping.c_str());
+    ASSERT_NE(env, nullptr) << mapping;
+    struct lfd_env_info info = LFD_ENV_INFO_INIT;
+    ASSERT_EQ(lfd_env_info(env, &info), LFD_OK);
+    std::vector<float> obs(info.obs_dim), act(info.act_dim, 0.5f);
+    float r = 0;
+    uint32_t flags = 0;
+    ASSERT_EQ(lfd_env_reset(env, 1, obs.data()), LFD_OK);
+    for (int k = 0; k < 20 && flags == 0; ++k)
+      ASSERT_EQ(lfd_env_step(env, act.data(), obs.data(), &r, &flags), LFD_OK) << lfd_last_error();
+    EXPECT_EQ(flags & LFD_END_SIM_FAILURE, 0u);
+    EXPECT_EQ(lfd_env_destroy(env), LFD_OK);
+    ++examples;
+  }
+  EXPECT_EQ(examples, 2);
 }
 
 }  // namespace
