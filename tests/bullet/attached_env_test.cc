@@ -8,54 +8,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
+#include <vector>
 
+#include "bullet/bullet_test_util.h"
 #include "lfd/lfd_bullet.h"
 
 namespace {
 
-// A host's world: a ground plane (object 0), a ball (object 1, user index
-// 42) and a pendulum bob (object 2) on a hinge to the world (constraint 0).
-struct HostWorld {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  btStaticPlaneShape plane{btVector3(0, 0, 1), 0};
-  btSphereShape sphere{0.1f};
-  std::unique_ptr<btRigidBody> ground, ball, bob;
-  std::unique_ptr<btHingeConstraint> hinge;
-
-  HostWorld() {
-    world.setGravity(btVector3(0, 0, -9.81f));
-    ground = std::make_unique<btRigidBody>(0.0f, nullptr, &plane);
-    btVector3 inertia;
-    sphere.calculateLocalInertia(1.0f, inertia);
-    ball = std::make_unique<btRigidBody>(1.0f, nullptr, &sphere, inertia);
-    bob = std::make_unique<btRigidBody>(1.0f, nullptr, &sphere, inertia);
-    btTransform t;
-    t.setIdentity();
-    t.setOrigin(btVector3(0, 0, 0.1f));
-    ball->setWorldTransform(t);
-    ball->setUserIndex(42);
-    t.setOrigin(btVector3(5, 0, 1.5f));
-    bob->setWorldTransform(t);
-    world.addRigidBody(ground.get());
-    world.addRigidBody(ball.get());
-    world.addRigidBody(bob.get());
-    // The bob hangs 0.5 m below a pivot at (5, 0, 2), swinging about y.
-    hinge = std::make_unique<btHingeConstraint>(*bob, btVector3(0, 0, 0.5f), btVector3(0, 1, 0));
-    world.addConstraint(hinge.get());
-  }
-  ~HostWorld() {
-    world.removeConstraint(hinge.get());
-    world.removeRigidBody(bob.get());
-    world.removeRigidBody(ball.get());
-    world.removeRigidBody(ground.get());
-  }
-};
+using lfd_bullet_test::HostWorld;
 
 const char* kMapping =
     "timestep 0.005\n"
@@ -282,6 +246,39 @@ TEST(AttachedEnv, MultibodyJointTorque) {
     EXPECT_EQ(lfd_env_destroy(env), LFD_OK);
   }
   world.removeMultiBody(&mb);
+}
+
+// Every "Example" mapping of docs/envs/bullet.md attaches to the world it
+// describes (the ball is collision object 1, user index 42) and runs.
+TEST(AttachedEnvDoc, TheExamplesOfTheDocsWork) {
+  std::ifstream doc(std::string(LFD_TEST_DATA_DIR) + "/../../docs/envs/bullet.md");
+  ASSERT_TRUE(doc.good());
+  std::stringstream all;
+  all << doc.rdbuf();
+  const std::string text = all.str();
+  int examples = 0;
+  for (size_t at = text.find("Example —"); at != std::string::npos;
+       at = text.find("Example —", at + 1)) {
+    const size_t open = text.find("```\n", at);
+    const size_t close = text.find("```", open + 4);
+    ASSERT_NE(close, std::string::npos);
+    const std::string mapping = text.substr(open + 4, close - open - 4);
+    HostWorld h;
+    lfd_env* env = attach(&h.world, mapping.c_str());
+    ASSERT_NE(env, nullptr) << mapping;
+    struct lfd_env_info info = LFD_ENV_INFO_INIT;
+    ASSERT_EQ(lfd_env_info(env, &info), LFD_OK);
+    std::vector<float> obs(info.obs_dim), act(info.act_dim, 0.5f);
+    float r = 0;
+    uint32_t flags = 0;
+    ASSERT_EQ(lfd_env_reset(env, 1, obs.data()), LFD_OK);
+    for (int k = 0; k < 20 && flags == 0; ++k)
+      ASSERT_EQ(lfd_env_step(env, act.data(), obs.data(), &r, &flags), LFD_OK) << lfd_last_error();
+    EXPECT_EQ(flags & LFD_END_SIM_FAILURE, 0u);
+    EXPECT_EQ(lfd_env_destroy(env), LFD_OK);
+    ++examples;
+  }
+  EXPECT_EQ(examples, 2);
 }
 
 }  // namespace
