@@ -63,7 +63,9 @@
  *      }
  *  - Files. Loads read regular files only: a directory, FIFO, socket or
  *    device is refused at once with LFD_E_IO (never waited on). Saves are
- *    atomic (a temporary file beside the target, fsync, rename) and replace
+ *    atomic (a temporary file beside the target, fsync, rename; the
+ *    temporaries a killed save left, their process gone and older than ten
+ *    minutes, are removed by the next save of that file) and replace
  *    regular files only: a target that exists and is not a regular file is
  *    refused with LFD_E_IO and left alone. A symbolic link is written through:
  *    its final target is replaced atomically and the link stays (a link to a

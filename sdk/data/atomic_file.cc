@@ -1,7 +1,9 @@
 #include "data/atomic_file.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <sys/stat.h>
 #include <time.h>
@@ -10,6 +12,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "core/error.h"
@@ -111,6 +114,39 @@ int open_unique_temp(const std::string& dir, const std::string& base, std::strin
   return -1;
 }
 
+// The temporaries of earlier saves of `base` in `dir` that a killed process
+// left behind (".<base>.tmp-<pid>-<hex>"): removed when their process is
+// gone and they are older than kStaleSeconds, so a save that is still
+// running elsewhere (another host on a shared file system, whose pid means
+// nothing here) is never touched. Best effort: failures are ignored.
+constexpr time_t kStaleSeconds = 600;
+void remove_stale_temporaries(const std::string& dir, const std::string& base) {
+  const std::string prefix = "." + base.substr(0, 200) + ".tmp-";
+  DIR* d = ::opendir(dir.c_str());
+  if (d == nullptr) return;
+  const time_t now = ::time(nullptr);
+  while (const dirent* e = ::readdir(d)) {
+    const std::string name = e->d_name;
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    // <pid>-<16 hex digits>, exactly as open_unique_temp names them.
+    const std::string rest = name.substr(prefix.size());
+    const size_t dash = rest.find('-');
+    if (dash == 0 || dash == std::string::npos || rest.size() - dash - 1 != 16) continue;
+    if (rest.find_first_not_of("0123456789") != dash ||
+        rest.find_first_not_of("0123456789abcdef", dash + 1) != std::string::npos)
+      continue;
+    const long pid = std::strtol(rest.substr(0, dash).c_str(), nullptr, 10);
+    if (pid <= 0 || pid == static_cast<long>(getpid())) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or unknown
+    const std::string full = dir + "/" + name;
+    struct stat st {};
+    if (::lstat(full.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) continue;
+    if (now - st.st_mtime < kStaleSeconds) continue;
+    ::unlink(full.c_str());
+  }
+  ::closedir(d);
+}
+
 const char* kind_of(mode_t mode) {
   if (S_ISDIR(mode)) return "a directory";
   if (S_ISFIFO(mode)) return "a FIFO";
@@ -210,8 +246,10 @@ void write_file_atomic(const std::string& requested, const void* data, size_t si
     fail(LFD_E_IO, "cannot write '%s' (%s failed): %s; the previous file is unchanged",
          path.c_str(), step, std::strerror(e));
   }
-  // The new file is in place; make the rename itself durable. Some file
-  // systems refuse fsync on a directory (EINVAL): nothing more can be done.
+  // The new file is in place: what killed saves of it left can go.
+  remove_stale_temporaries(dir, base_of(path));
+  // Make the rename itself durable. Some file systems refuse fsync on a
+  // directory (EINVAL): nothing more can be done.
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
     const int r = injected(testing::IoStep::kDirFsync) ? -1 : ::fsync(dfd);

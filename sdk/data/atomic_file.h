@@ -18,7 +18,9 @@ constexpr uint64_t kMaxFileBytes = (uint64_t{1} << 31) + 30;
 // in the same directory, write all, fsync, rename over `path`, fsync of the
 // directory. On any failure the temporary file is removed, `path` is left
 // byte-identical (or absent, if it was) and LFD_E_IO is thrown with the path
-// and strerror.
+// and strerror. After a successful rename, temporaries of the same target
+// that killed saves left (their process gone, older than 10 minutes) are
+// removed.
 void write_file_atomic(const std::string& path, const void* data, size_t size);
 
 // Reads a whole regular file. LFD_E_IO (with path and strerror) when it cannot

@@ -4,8 +4,12 @@
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
+#include <fcntl.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
+
+#include <algorithm>
 
 #include <cerrno>
 #include <cstring>
@@ -43,6 +47,45 @@ TEST(AtomicFile, WritesAndReadsBack) {
   write_file_atomic(path, nullptr, 0);
   EXPECT_TRUE(read_file(path).empty());
   EXPECT_EQ(list_dir(dir.path()), std::vector<std::string>{"a.bin"});
+}
+
+// A pid that no process has: a child's, after it was reaped.
+pid_t dead_pid() {
+  const pid_t pid = fork();
+  if (pid == 0) _exit(0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return pid;
+}
+
+void touch(const std::string& path, time_t age_seconds) {
+  std::ofstream(path) << "partial";
+  const time_t t = time(nullptr) - age_seconds;
+  const timespec times[2] = {{t, 0}, {t, 0}};
+  ASSERT_EQ(utimensat(AT_FDCWD, path.c_str(), times, 0), 0);
+}
+
+TEST(AtomicFile, StaleTemporariesOfKilledSavesAreRemovedByTheNextSave) {
+  TempDir dir;
+  const std::string path = dir.file("d.lfdd");
+  const std::string dead = std::to_string(dead_pid()), me = std::to_string(getpid());
+  const std::string stale = ".d.lfdd.tmp-" + dead + "-00000000000000ab";
+  const std::string recent = ".d.lfdd.tmp-" + dead + "-00000000000000cd";  // may be running
+  const std::string alive = ".d.lfdd.tmp-" + me + "-00000000000000ef";     // this process's
+  const std::string other = ".e.lfdd.tmp-" + dead + "-00000000000000ab";   // another target's
+  const std::string odd = ".d.lfdd.tmp-" + dead + "-not-ours";             // not our pattern
+  touch(dir.file(stale), 3600);
+  touch(dir.file(recent), 10);
+  touch(dir.file(alive), 3600);
+  touch(dir.file(other), 3600);
+  touch(dir.file(odd), 3600);
+  const auto data = bytes(100, 3);
+  write_file_atomic(path, data.data(), data.size());
+  std::vector<std::string> expected = {recent, alive, other, odd, "d.lfdd"};
+  std::sort(expected.begin(), expected.end());
+  std::vector<std::string> left = list_dir(dir.path());
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, expected) << "only the old temporary of a gone process is removed";
 }
 
 TEST(AtomicFile, ReplacedFileKeepsItsPermissions) {
