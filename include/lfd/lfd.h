@@ -571,6 +571,20 @@ typedef struct lfd_env_callbacks {
      Online learners asked for num_envs > 1 copy a host env this way (an
      env made from a spec is copied from its spec instead). */
   int32_t (*clone)(void* user, void** user_out);
+  /* ---- read only when struct_size covers it (with lfd_env_render,
+     experimental) ---- */
+  /* Optional (NULL: the env does not render): draws the env's current
+     state as width x height RGB pixels (3 bytes each, rows top first) into
+     rgb_out, which holds width * height * 3 bytes (1 <= width, height <=
+     LFD_RENDER_MAX_SIZE, checked by lfd). camera is NULL for the env's
+     default view, or a camera name the env knows. Unlike the other
+     callbacks, a non-zero return that is one of LFD_E_UNSUPPORTED (cannot
+     render here, e.g. no GL), LFD_E_NOT_FOUND (no such camera) or
+     LFD_E_OUT_OF_MEMORY is passed on by lfd_env_render as it is, with the
+     message the callback left through lfd_set_error; any other non-zero
+     value is LFD_E_CALLBACK. */
+  int32_t (*render)(const char* camera, uint32_t width, uint32_t height, uint8_t* rgb_out,
+                    void* user);
 } lfd_env_callbacks;
 
 /** Size of lfd_env_callbacks as version 1.0 defined it (through `destroy`). */
@@ -1352,6 +1366,35 @@ LFD_API lfd_status lfd_policy_export_onnx(const lfd_policy* policy, const char* 
  *  size_out), LFD_E_UNSUPPORTED, LFD_E_BUFFER_TOO_SMALL. */
 LFD_API lfd_status lfd_policy_export_onnx_memory(const lfd_policy* policy, void* buf,
                                                  size_t capacity, size_t* size_out);
+
+/** Largest width or height lfd_env_render accepts. */
+#define LFD_RENDER_MAX_SIZE 8192
+
+/** Draws the current state of `env` as an RGB image: width x height pixels,
+ *  3 bytes each (red, green, blue), rows from the top, written to rgb_out
+ *  (width * height * 3 bytes). `camera` is NULL (or "") for the env's
+ *  default view, or the name of a camera of the env. The env may be drawn
+ *  before its first reset (its initial state) and after an episode ended
+ *  (the final state); rendering never changes what the env does next.
+ *  Which envs render: MuJoCo envs (mujoco:* tasks,
+ *  lfd_mujoco_env_create_from_file, lfd_mujoco_env_attach), drawn by
+ *  MuJoCo's own renderer on an offscreen OpenGL context that the env
+ *  creates on its first render and frees with itself (EGL: Mesa's
+ *  surfaceless platform, then EGL devices, then the default display; see
+ *  docs/envs/mujoco.md "Rendering"); and host envs whose
+ *  lfd_env_callbacks.render is set. Built-in and Bullet envs do not.
+ *  Like the other env calls, one thread at a time per env; the GL context
+ *  is made current on the calling thread for the length of the call, and
+ *  the EGL context that was current before is restored.
+ *  Experimental until the next ABI version.
+ *  Errors: LFD_E_INVALID_HANDLE, LFD_E_BUSY, LFD_E_INVALID_ARGUMENT (NULL
+ *  rgb_out, width or height 0 or above LFD_RENDER_MAX_SIZE),
+ *  LFD_E_UNSUPPORTED (an env that does not render, naming those that do;
+ *  no OpenGL context could be made, naming each way tried and why),
+ *  LFD_E_NOT_FOUND (no such camera, listing the env's cameras),
+ *  LFD_E_OUT_OF_MEMORY, LFD_E_CALLBACK (a host render callback failed). */
+LFD_API lfd_status lfd_env_render(lfd_env* env, uint32_t width, uint32_t height,
+                                  const char* camera, uint8_t* rgb_out);
 
 #endif /* LFD_EXPERIMENTAL_API */
 

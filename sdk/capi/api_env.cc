@@ -1,4 +1,5 @@
 // lfd_env_*.
+#define LFD_EXPERIMENTAL_API  // lfd_env_render
 #include <cmath>
 
 #include "capi/objects.h"
@@ -170,6 +171,25 @@ LFD_API lfd_status lfd_env_set_state(lfd_env* env, const double* state, float* o
     std::vector<float> o(h->env->spec().obs_dim);
     h->env->set_state(state, o.data());
     std::copy(o.begin(), o.end(), obs_out);
+  });
+}
+
+LFD_API lfd_status lfd_env_render(lfd_env* env, uint32_t width, uint32_t height,
+                                  const char* camera, uint8_t* rgb_out) {
+  return guard("lfd_env_render", [&] {
+    auto h = env_rw(env);
+    require_arg(rgb_out, "rgb_out");
+    if (width < 1 || width > LFD_RENDER_MAX_SIZE)
+      fail(LFD_E_INVALID_ARGUMENT, "width is %u; expected 1..%d (LFD_RENDER_MAX_SIZE)", width,
+           LFD_RENDER_MAX_SIZE);
+    if (height < 1 || height > LFD_RENDER_MAX_SIZE)
+      fail(LFD_E_INVALID_ARGUMENT, "height is %u; expected 1..%d (LFD_RENDER_MAX_SIZE)", height,
+           LFD_RENDER_MAX_SIZE);
+    // Outputs only on success: the env draws into a buffer of this call.
+    std::vector<uint8_t> pixels(size_t{width} * height * 3);
+    h->env->render(width, height, camera != nullptr && *camera != '\0' ? camera : nullptr,
+                   pixels.data());
+    std::copy(pixels.begin(), pixels.end(), rgb_out);
   });
 }
 

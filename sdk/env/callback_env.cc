@@ -3,6 +3,7 @@
 #include <cmath>
 #include <algorithm>
 #include <cstring>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -65,14 +66,23 @@ class CallbackEnv : public Env {
     return std::make_unique<CallbackEnv>(spec_, cb_, copy);
   }
 
+  void render(uint32_t width, uint32_t height, const char* camera, uint8_t* rgb) override {
+    if (cb_.render == nullptr) return Env::render(width, height, camera, rgb);
+    // The statuses a renderer reports as what they are (lfd.h, render).
+    check("render", [&] { return cb_.render(camera, width, height, rgb, user_); },
+          {LFD_E_UNSUPPORTED, LFD_E_NOT_FOUND, LFD_E_OUT_OF_MEMORY});
+  }
+
   void do_expert_act(const float* obs, float* act) override {
     if (cb_.expert_act == nullptr) Env::do_expert_act(obs, act);
     check("expert_act", [&] { return cb_.expert_act(obs, act, user_); });
   }
 
  private:
+  // Runs a callback: a non-zero return is LFD_E_CALLBACK, or, when it is one
+  // of `passed`, that status, with the message the callback left.
   template <typename F>
-  void check(const char* which, F&& call) {
+  void check(const char* which, F&& call, std::initializer_list<lfd_status> passed = {}) {
     int32_t rc;
     // A callback may leave its reason with lfd_set_error before failing.
     clear_thread_error();
@@ -85,6 +95,10 @@ class CallbackEnv : public Env {
     }
     if (rc != 0) {
       const std::string reason = thread_error();
+      for (lfd_status p : passed)
+        if (rc == p)
+          fail(p, "env '%s': %s", spec_.name.c_str(),
+               reason.empty() ? "the render callback gave no message" : reason.c_str());
       if (reason.empty())
         fail(LFD_E_CALLBACK, "env callback '%s' of '%s' returned %d", which, spec_.name.c_str(),
              static_cast<int>(rc));

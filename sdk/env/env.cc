@@ -156,6 +156,14 @@ void Env::set_state(const double* state, float* obs) {
   has_state_ = true;
 }
 
+void Env::render(uint32_t, uint32_t, const char*, uint8_t*) {
+  fail(LFD_E_UNSUPPORTED,
+       "env '%s' does not render; the envs that render are MuJoCo's (mujoco:* tasks, "
+       "lfd_mujoco_env_create_from_file, lfd_mujoco_env_attach) and host envs whose "
+       "lfd_env_callbacks.render is set",
+       spec_.name.c_str());
+}
+
 void Env::do_expert_act(const float*, float*) {
   fail(LFD_E_UNSUPPORTED, "env '%s' has no scripted expert", spec_.name.c_str());
 }

@@ -59,6 +59,11 @@ class Env {
   // or nullptr when the env cannot copy itself; online learners copy envs
   // made from a spec by their spec instead. Throws what the copy raised.
   virtual std::unique_ptr<Env> clone() { return nullptr; }
+  // Draws the current state as width x height RGB pixels, rows from the top
+  // (lfd_env_render, which has checked the arguments). camera: nullptr for
+  // the default view. The default throws LFD_E_UNSUPPORTED naming the envs
+  // that render; a callback env with a render callback overrides it.
+  virtual void render(uint32_t width, uint32_t height, const char* camera, uint8_t* rgb);
 
  protected:
   explicit Env(EnvSpec spec) : spec_(std::move(spec)) {}

@@ -27,7 +27,7 @@
   S(lfd_level_info, 56)          \
   S(lfd_episode_info, 24)        \
   S(struct lfd_env_info, 168)    \
-  S(lfd_env_callbacks, 144)      \
+  S(lfd_env_callbacks, 152)      \
   S(lfd_progress, 56)            \
   S(lfd_record_options, 48)      \
   S(lfd_train_report, 56)        \
@@ -99,6 +99,7 @@
   F(lfd_env_callbacks, field_sizes, 120, const uint32_t*) \
   F(lfd_env_callbacks, expert_act, 128, lfd_abi_fnptr)    \
   F(lfd_env_callbacks, clone, 136, lfd_abi_fnptr)         \
+  F(lfd_env_callbacks, render, 144, lfd_abi_fnptr)        \
   F(lfd_progress, struct_size, 0, uint32_t)               \
   F(lfd_progress, reserved, 4, uint32_t)                  \
   F(lfd_progress, done, 8, uint64_t)                      \

@@ -10,6 +10,7 @@ from ._constants import NAME_MAX
 c_float_p = ctypes.POINTER(ctypes.c_float)
 c_double_p = ctypes.POINTER(ctypes.c_double)
 c_uint32_p = ctypes.POINTER(ctypes.c_uint32)
+c_uint8_p = ctypes.POINTER(ctypes.c_uint8)
 c_size_t_p = ctypes.POINTER(ctypes.c_size_t)
 c_handle = ctypes.c_void_p
 c_handle_p = ctypes.POINTER(ctypes.c_void_p)
@@ -59,6 +60,7 @@ SET_STATE_FN = ctypes.CFUNCTYPE(i32, c_double_p, c_float_p, ctypes.c_void_p)
 DESTROY_FN = ctypes.CFUNCTYPE(None, ctypes.c_void_p)
 EXPERT_FN = ctypes.CFUNCTYPE(i32, c_float_p, c_float_p, ctypes.c_void_p)
 CLONE_FN = ctypes.CFUNCTYPE(i32, ctypes.c_void_p, ctypes.POINTER(ctypes.c_void_p))
+RENDER_FN = ctypes.CFUNCTYPE(i32, ctypes.c_char_p, u32, u32, c_uint8_p, ctypes.c_void_p)
 
 
 class EnvCallbacksStruct(_Sized):
@@ -73,7 +75,9 @@ class EnvCallbacksStruct(_Sized):
                 ("field_offsets", c_uint32_p), ("field_sizes", c_uint32_p),
                 ("expert_act", EXPERT_FN),
                 # lfd 1.2.x (experimental)
-                ("clone", CLONE_FN)]
+                ("clone", CLONE_FN),
+                # with lfd_env_render (experimental)
+                ("render", RENDER_FN)]
 
 
 class ProgressStruct(ctypes.Structure):

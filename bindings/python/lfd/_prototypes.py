@@ -112,7 +112,8 @@ PROTOTYPES = {
     "lfd_dataset_boost": (_S, [c_handle, c_handle, c_handle, ctypes.POINTER(BoostOptionsStruct), ctypes.POINTER(BoostResultStruct), PROGRESS_FN, _vp]),
     "lfd_policy_export_onnx": (_S, [c_handle, _cp]),
     "lfd_policy_export_onnx_memory": (_S, [c_handle, _vp, _sz, c_size_t_p]),
+    "lfd_env_render": (_S, [c_handle, u32, u32, _cp, c_uint8_p]),
 }
 
 # Calls of the header's experimental section (not frozen; see lfd.h).
-EXPERIMENTAL = {"lfd_dataset_set_env_spec", "lfd_dataset_env_spec", "lfd_dataset_add_episode", "lfd_dataset_import", "lfd_dataset_export", "lfd_dataset_boost", "lfd_policy_export_onnx", "lfd_policy_export_onnx_memory"}
+EXPERIMENTAL = {"lfd_dataset_set_env_spec", "lfd_dataset_env_spec", "lfd_dataset_add_episode", "lfd_dataset_import", "lfd_dataset_export", "lfd_dataset_boost", "lfd_policy_export_onnx", "lfd_policy_export_onnx_memory", "lfd_env_render"}
