@@ -32,6 +32,11 @@ packages=(
   # simulator adapters
   # (libqhull-dev: Debian's mujoco CMake target names /usr/include/libqhull_r)
   libmujoco-dev libqhull-dev libbullet-dev
+  # rendering (lfd_env_render): MuJoCo's renderer on an EGL context with no display -- the
+  # EGL headers (build), glvnd's libEGL, Mesa's EGL and its software driver (llvmpipe)
+  libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri
+  # videos (lfd eval --video pipes frames to ffmpeg; the tests check them with ffprobe)
+  ffmpeg
   # tests and benchmarks harness
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   # ABI checks (abidw/abidiff)

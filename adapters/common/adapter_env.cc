@@ -21,6 +21,10 @@ void AdapterEnv::expert_act(const float*, float*) {
   raise(LFD_E_UNSUPPORTED, "%s has no scripted expert", shape().name.c_str());
 }
 
+void AdapterEnv::render(uint32_t, uint32_t, const char*, uint8_t*) {
+  raise(LFD_E_UNSUPPORTED, "%s does not render", shape().name.c_str());
+}
+
 lfd_status report_current_exception(const char* fn) noexcept {
   try {
     throw;
@@ -65,6 +69,11 @@ int32_t cb_set_state(const double* state, float* obs, void* user) {
 
 int32_t cb_expert(const float* obs, float* act, void* user) {
   return exported(nullptr, [&] { self(user)->expert_act(obs, act); });
+}
+
+int32_t cb_render(const char* camera, uint32_t width, uint32_t height, uint8_t* rgb,
+                  void* user) {
+  return exported(nullptr, [&] { self(user)->render(width, height, camera, rgb); });
 }
 
 void cb_destroy(void* user);
@@ -114,6 +123,7 @@ void* fill_callbacks(std::unique_ptr<AdapterEnv> env, lfd_env_callbacks* cb) {
   c.field_offsets = holder->offsets.empty() ? nullptr : holder->offsets.data();
   c.field_sizes = holder->sizes.empty() ? nullptr : holder->sizes.data();
   c.expert_act = s.has_expert ? cb_expert : nullptr;
+  c.render = s.has_render ? cb_render : nullptr;
   *cb = c;
   return holder.release();
 }

@@ -34,6 +34,7 @@ struct EnvShape {
   uint32_t state_dim = 0;     // 0 = no get/set state
   std::vector<Field> fields;  // named observation parts
   bool has_expert = false;    // expert_act implemented
+  bool has_render = false;    // render implemented
 };
 
 class AdapterEnv {
@@ -49,6 +50,11 @@ class AdapterEnv {
   virtual void get_state(double* state);
   virtual void set_state(const double* state, float* obs);
   virtual void expert_act(const float* obs, float* act);
+  // Draws the current state: width x height x 3 bytes, rows from the top
+  // (liblfd has checked the sizes and the buffer). camera: nullptr for the
+  // default view. Throws AdapterError; LFD_E_UNSUPPORTED, LFD_E_NOT_FOUND
+  // and LFD_E_OUT_OF_MEMORY reach the host as they are (lfd_env_render).
+  virtual void render(uint32_t width, uint32_t height, const char* camera, uint8_t* rgb);
 };
 
 // Fills *cb for env and returns the callbacks' user pointer, which now owns

@@ -12,6 +12,7 @@
 #include "adapter_error.h"
 #include "embedded_models.h"
 #include "mj_guard.h"
+#include "mj_render.h"
 
 namespace lfd_mujoco {
 
@@ -103,6 +104,7 @@ MjEnv::MjEnv(mjModel* m, mjData* d, bool owns, int frame_skip)
 }
 
 MjEnv::~MjEnv() {
+  renderer_.reset();  // its GL objects before the model they were made from
   if (made_data_ || owns_) delete_data(d_);
   if (owns_) delete_model(m_);
 }
@@ -125,6 +127,7 @@ void MjEnv::init_shape() {
             f.name.c_str(), f.offset, f.size, s.obs_dim);
   shape_.state_dim = static_cast<uint32_t>(1 + m_->nq + m_->nv + m_->na + 7 * m_->nmocap) +
                      extra_state_dim();
+  shape_.has_render = true;
 }
 
 bool MjEnv::state_ok() const {
@@ -214,6 +217,11 @@ void MjEnv::get_state(double* state) {
   for (int i = 0; i < 3 * m_->nmocap; ++i) *p++ = d_->mocap_pos[i];
   for (int i = 0; i < 4 * m_->nmocap; ++i) *p++ = d_->mocap_quat[i];
   get_extra_state(p);
+}
+
+void MjEnv::render(uint32_t width, uint32_t height, const char* camera, uint8_t* rgb) {
+  if (renderer_ == nullptr) renderer_ = std::make_unique<Renderer>(m_);
+  renderer_->render(m_, d_, width, height, camera, rgb);
 }
 
 void MjEnv::set_state(const double* state, float* obs) {

@@ -13,6 +13,7 @@
 #include <mujoco/mujoco.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,8 @@
 #include "adapter_rng.h"
 
 namespace lfd_mujoco {
+
+class Renderer;
 
 // Loads one of the task suite's models, embedded in the library at build
 // time from adapters/mujoco/models/<file> (so tasks need no files at run
@@ -49,6 +52,9 @@ class MjEnv : public lfd_adapter::AdapterEnv {
   // extra state (goal, step counter, ...). state_dim is set by init_shape.
   void get_state(double* state) final;
   void set_state(const double* state, float* obs) final;
+  // MuJoCo's renderer on the env's own GL context, both made on the first
+  // call (mj_render.h). Reads the model and data only.
+  void render(uint32_t width, uint32_t height, const char* camera, uint8_t* rgb) final;
 
   // For tools and benchmarks (a raw loop on the same model, same skip).
   const mjModel* model() const { return m_; }
@@ -102,6 +108,7 @@ class MjEnv : public lfd_adapter::AdapterEnv {
   bool owns_;
   bool made_data_ = false;  // d was NULL: the data is ours whatever owns_ says
   std::vector<int> warning_before_;
+  std::unique_ptr<Renderer> renderer_;  // made by the first render()
 };
 
 // Largest |qpos|, |qvel| a normal state may have.

@@ -3,8 +3,9 @@
      Written for lfd after the Gymnasium Ant-v4 model: same capsules (density
      5), hinge axes and ranges (ankles 30..70 degrees in magnitude: qpos0 = 0
      starts them outside their limits, as in v4), armature and damping 1,
-     contact margin 0.01, friction 1 0.5 0.5, gears 150, RK4 at 10 ms. No
-     visual assets. 14 bodies (world included), so cfrc_ext has 84 values.
+     contact margin 0.01, friction 1 0.5 0.5, gears 150, RK4 at 10 ms. Visuals
+     (sky, checker floor, a light, the 'track' camera) change only what
+     lfd_env_render draws. 14 bodies (world included), so cfrc_ext has 84 values.
      qpos: torso xyz, quaternion, then hip_1, ankle_1, ..., hip_4, ankle_4.
      Actuators (v4 order): hip_4, ankle_4, hip_1, ankle_1, hip_2, ankle_2,
      hip_3, ankle_3. -->
@@ -17,9 +18,23 @@
           friction="1 0.5 0.5" margin="0.01"/>
     <motor ctrllimited="true" ctrlrange="-1 1" gear="150"/>
   </default>
+  <!-- Visuals only (lfd_env_render): sky, checker floor, light, camera. -->
+  <visual>
+    <headlight ambient="0.3 0.3 0.3" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1"/>
+  </visual>
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.45 0.6 0.8" rgb2="0.1 0.1 0.15"
+             width="64" height="64"/>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.15 0.2 0.25" rgb2="0.25 0.3 0.35"
+             width="128" height="128" mark="edge" markrgb="0.6 0.6 0.6"/>
+    <material name="grid" texture="grid" texrepeat="1 1" texuniform="true"/>
+  </asset>
   <worldbody>
-    <geom name="floor" type="plane" size="40 40 40" conaffinity="1"/>
+    <light name="sun" pos="0 0 6" dir="0 0.3 -1" directional="true" castshadow="false"
+           diffuse="0.6 0.6 0.6"/>
+    <geom name="floor" type="plane" size="40 40 40" conaffinity="1" material="grid"/>
     <body name="torso" pos="0 0 0.75">
+      <camera name="track" mode="trackcom" pos="0 -4 3" xyaxes="1 0 0 0 0.6 0.8"/>
       <joint name="root" type="free" limited="false" armature="0" damping="0" margin="0.01"/>
       <geom name="torso_geom" type="sphere" size="0.25"/>
       <body name="front_left_leg">

@@ -13,6 +13,7 @@
   </default>
   <worldbody>
     <light pos="1.3 0.75 2" dir="0 0 -1"/>
+    <camera name="front" pos="2.2 0.75 1.1" xyaxes="0 1 0 -0.585 0 0.81"/>
     <geom name="floor" type="plane" size="2 2 0.1" rgba="0.8 0.8 0.8 1"/>
     <geom name="table" type="box" pos="1.3 0.75 0.2" size="0.25 0.35 0.2"
           friction="0.5 0.005 0.0001" rgba="0.6 0.45 0.3 1"/>

@@ -3,7 +3,8 @@
      same capsules (density 1000), joint positions, ranges, armature and damping,
      contact parameters, gears, RK4 at 2 ms. Body frames sit at their joint
      (the physics does not depend on where a body frame is when inertia comes
-     from the geoms). No visual assets: lfd does not render.
+     from the geoms). Visuals (sky, checker floor, a light, the
+     'track' camera) change only what lfd_env_render draws.
      qpos: rootx, rootz (torso height; ref 1.25), rooty (torso pitch), thigh,
      leg, foot. Actuators: thigh, leg, foot torques, gear 200. -->
 <mujoco model="lfd_hopper">
@@ -18,9 +19,23 @@
       <joint limited="false" armature="0" damping="0" stiffness="0"/>
     </default>
   </default>
+  <!-- Visuals only (lfd_env_render): sky, checker floor, light, camera. -->
+  <visual>
+    <headlight ambient="0.3 0.3 0.3" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1"/>
+  </visual>
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.45 0.6 0.8" rgb2="0.1 0.1 0.15"
+             width="64" height="64"/>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.15 0.2 0.25" rgb2="0.25 0.3 0.35"
+             width="128" height="128" mark="edge" markrgb="0.6 0.6 0.6"/>
+    <material name="grid" texture="grid" texrepeat="1 1" texuniform="true"/>
+  </asset>
   <worldbody>
-    <geom name="floor" type="plane" size="20 20 0.125" condim="3"/>
+    <light name="sun" pos="0 0 6" dir="0 0.3 -1" directional="true" castshadow="false"
+           diffuse="0.6 0.6 0.6"/>
+    <geom name="floor" type="plane" size="20 20 0.125" condim="3" material="grid"/>
     <body name="torso" pos="0 0 1.25">
+      <camera name="track" mode="trackcom" pos="0 -3.5 0.5" xyaxes="1 0 0 0 0.14 0.99"/>
       <joint name="rootx" class="root" type="slide" axis="1 0 0"/>
       <joint name="rootz" class="root" type="slide" axis="0 0 1" ref="1.25"/>
       <joint name="rooty" class="root" type="hinge" axis="0 1 0"/>

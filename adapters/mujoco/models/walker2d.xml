@@ -3,7 +3,8 @@
      model: same capsules (density 1000), joint ranges, armature 0.01 and
      damping 0.1, frictions (floor 0.7, torso and legs 0.9, right foot 0.9,
      left foot 1.9 -- the v4 asymmetry, kept on purpose so returns compare),
-     gears 100, RK4 at 2 ms. Body frames sit at their joint. No visual assets.
+     gears 100, RK4 at 2 ms. Body frames sit at their joint. Visuals (sky, checker
+     floor, a light, the 'track' camera) change only what lfd_env_render draws.
      qpos: rootx, rootz (ref 1.25), rooty, then right thigh/leg/foot, then
      left thigh/leg/foot; actuators in the same joint order. -->
 <mujoco model="lfd_walker2d">
@@ -18,9 +19,23 @@
       <joint limited="false" armature="0" damping="0" stiffness="0"/>
     </default>
   </default>
+  <!-- Visuals only (lfd_env_render): sky, checker floor, light, camera. -->
+  <visual>
+    <headlight ambient="0.3 0.3 0.3" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1"/>
+  </visual>
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.45 0.6 0.8" rgb2="0.1 0.1 0.15"
+             width="64" height="64"/>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.15 0.2 0.25" rgb2="0.25 0.3 0.35"
+             width="128" height="128" mark="edge" markrgb="0.6 0.6 0.6"/>
+    <material name="grid" texture="grid" texrepeat="1 1" texuniform="true"/>
+  </asset>
   <worldbody>
-    <geom name="floor" type="plane" size="40 40 40" conaffinity="1"/>
+    <light name="sun" pos="0 0 6" dir="0 0.3 -1" directional="true" castshadow="false"
+           diffuse="0.6 0.6 0.6"/>
+    <geom name="floor" type="plane" size="40 40 40" conaffinity="1" material="grid"/>
     <body name="torso" pos="0 0 1.25">
+      <camera name="track" mode="trackcom" pos="0 -4 0.5" xyaxes="1 0 0 0 0.12 0.99"/>
       <joint name="rootx" class="root" type="slide" axis="1 0 0"/>
       <joint name="rootz" class="root" type="slide" axis="0 0 1" ref="1.25"/>
       <joint name="rooty" class="root" type="hinge" axis="0 1 0"/>
