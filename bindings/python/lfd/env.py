@@ -4,7 +4,7 @@ import ctypes
 import traceback
 
 from . import _native as N
-from ._arrays import FloatIn, FloatOut, copy_to_pointer
+from ._arrays import FloatIn, FloatOut, copy_to_pointer, np
 from ._handle import Handle, new_handle
 from .config import _ConfigArg
 from .info import EnvInfo, _from_struct
@@ -253,6 +253,29 @@ class Env(Handle):
         act = FloatOut(self.act_dim)
         N.check(N.lib.lfd_env_expert_act(self._h, o.ptr, act.ptr))
         return act.value()
+
+    def render(self, width=480, height=480, camera=None):
+        """The current state drawn as an RGB image (lfd_env_render): a numpy
+        uint8 array of shape (height, width, 3), rows from the top (without
+        numpy: the same bytes as a bytes object). camera: None for the env's
+        default view, or a camera of the env ("free" is MuJoCo's whole-model
+        view). MuJoCo envs render (offscreen OpenGL, made on the first call;
+        docs/envs/mujoco.md); others raise LFDError LFD_E_UNSUPPORTED, as
+        does a machine where no OpenGL context can be made. width and height:
+        1..RENDER_MAX_SIZE."""
+        for value, what in ((width, "width"), (height, "height")):
+            if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value < 2**32:
+                N.fail(N.E_INVALID_ARGUMENT, "%s must be an int in 1..%d, got %r" %
+                       (what, N.RENDER_MAX_SIZE, value))
+        cam = None if camera is None else N.encode(camera, "camera")
+        if np is not None:
+            out = np.empty((max(height, 1), max(width, 1), 3), dtype=np.uint8)
+            ptr = out.ctypes.data_as(ctypes.POINTER(ctypes.c_uint8))
+        else:
+            out = (ctypes.c_uint8 * max(width * height * 3, 1))()
+            ptr = ctypes.cast(out, ctypes.POINTER(ctypes.c_uint8))
+        self._call(N.lib.lfd_env_render(self._h, width, height, cam, ptr))
+        return out if np is not None else bytes(out)
 
     def get_state(self):
         state = FloatOut(self.state_dim, ctypes.c_double)

@@ -428,8 +428,15 @@ def _config_kwargs(config):
 
 
 def _check_render_mode(render_mode):
+    if render_mode not in (None, "rgb_array"):
+        raise ValueError("lfd envs render only as rgb_array (render() returns the frame): "
+                         "render_mode must be None or 'rgb_array', not %r" % (render_mode,))
+
+
+def _check_vec_render_mode(render_mode):
     if render_mode is not None:
-        raise ValueError("lfd envs do not render: render_mode must be None, not %r" %
+        raise ValueError("lfd's vector envs do not render: render_mode must be None, not %r "
+                         "(lfd.gym.make(spec, render_mode='rgb_array') renders one env)" %
                          (render_mode,))
 
 
@@ -450,24 +457,40 @@ class GymEnv(ClosesOnExit):
 
     Attributes: observation_space (Box(-inf, inf, (obs_dim,), float32)),
     action_space (Box of the action bounds, float32, or Discrete(n_actions)),
-    metadata, render_mode (None), spec (EnvSpec-like: id, max_episode_steps,
-    kwargs), unwrapped (self), np_random, lfd_env (the lfd.Env underneath, for
-    lfd.record / lfd.evaluate / Learner.set_env). A subclass of gymnasium.Env
-    when gymnasium is importable.
+    metadata, render_mode (None or "rgb_array", set at make), spec
+    (EnvSpec-like: id, max_episode_steps, kwargs), unwrapped (self),
+    np_random, lfd_env (the lfd.Env underneath, for lfd.record /
+    lfd.evaluate / Learner.set_env). A subclass of gymnasium.Env when
+    gymnasium is importable.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"]}
     render_mode = None
 
-    def __init__(self, spec, config=None, *, _make_kwargs=None):
+    def __init__(self, spec, config=None, *, render_mode=None, render_width=480,
+                 render_height=480, render_camera=None, _make_kwargs=None):
         _need_numpy()
+        _check_render_mode(render_mode)
         self.lfd_env = Env(spec, config)
         self.closed = False
+        self.render_mode = render_mode
+        self._render_args = (render_width, render_height, render_camera)
+        if render_mode is not None:
+            # Fails here, not at the first render(), for an env that cannot
+            # render (LFD_E_UNSUPPORTED), a bad size or an unknown camera.
+            try:
+                self.lfd_env.render(*self._render_args)
+            except BaseException:
+                self.lfd_env.close()
+                raise
         info = self.lfd_env.info()
         bounds = None if self.lfd_env.discrete else self.lfd_env.action_bounds()
         self.observation_space, self.action_space = _lfd_spaces(info, bounds)
         kwargs = {"spec": spec}
         kwargs.update(_make_kwargs if _make_kwargs is not None else _config_kwargs(config))
+        if _make_kwargs is None and render_mode is not None:
+            kwargs.update(render_mode=render_mode, render_width=render_width,
+                          render_height=render_height, render_camera=render_camera)
         self.spec = _make_spec(self.lfd_env.name, self.lfd_env.horizon, kwargs, vector=False)
         self._np_random = None
         self._np_random_seed = None
@@ -541,8 +564,12 @@ class GymEnv(ClosesOnExit):
                 _flags_info(flags))
 
     def render(self):
-        """None: lfd envs do not render (render_mode is None)."""
-        return None
+        """With render_mode "rgb_array": the current state as a uint8 array
+        (render_height, render_width, 3), as lfd.Env.render draws it; with
+        render_mode None: None (as Gymnasium's envs without a render mode)."""
+        if self.render_mode is None:
+            return None
+        return self.lfd_env.render(*self._render_args)
 
     def close(self):
         """Destroys the lfd env. Calling it again does nothing."""
@@ -714,22 +741,34 @@ def _env_class(cls):
     return _classes[cls]
 
 
-def make(spec, *, render_mode=None, max_episode_steps=None, **options):
+def make(spec, *, render_mode=None, render_width=480, render_height=480, render_camera=None,
+         max_episode_steps=None, **options):
     """An lfd env with the Gymnasium API (a GymEnv). spec: an lfd task such
     as "builtin:point_reach" or "mujoco:hopper" (lfd.envs() lists them);
     options: the task's options (lfd.describe(spec) lists them), e.g.
     make("builtin:mountain_car", actions="continuous", horizon=300);
-    max_episode_steps sets the "horizon" option. render_mode must be None.
-    An unknown option raises lfd.LFDError LFD_E_CONFIG naming the valid
-    ones."""
+    max_episode_steps sets the "horizon" option. An unknown option raises
+    lfd.LFDError LFD_E_CONFIG naming the valid ones.
+    render_mode: None, or "rgb_array": render() returns the current frame,
+    a uint8 array (render_height, render_width, 3), drawn from
+    render_camera (None: the env's default view). (Gymnasium's MuJoCo envs
+    call these width, height and camera_name; here those names would be
+    task options, e.g. inverted_double_pendulum's height.) Only MuJoCo envs
+    render: for others, or without a GL context, make raises LFDError
+    LFD_E_UNSUPPORTED."""
     _need_numpy()
     _check_render_mode(render_mode)
     kwargs = dict(options)
     if max_episode_steps is not None:
         kwargs["max_episode_steps"] = max_episode_steps
+    render = {}
+    if render_mode is not None:
+        render = {"render_mode": render_mode, "render_width": render_width,
+                  "render_height": render_height, "render_camera": render_camera}
+        kwargs.update(render)
     env = _env_class(GymEnv).__new__(_env_class(GymEnv))
     GymEnv.__init__(env, spec, _options_config(options, max_episode_steps) or None,
-                    _make_kwargs=kwargs)
+                    _make_kwargs=kwargs, **render)
     return env
 
 
@@ -742,7 +781,7 @@ def make_vec(spec, num_envs=1, *, num_threads=0, autoreset_mode=None, render_mod
     "SameStep"), the only mode lfd's vector env has (it resets an ended env
     inside the step); next-step and disabled raise ValueError."""
     _need_numpy()
-    _check_render_mode(render_mode)
+    _check_vec_render_mode(render_mode)
     if autoreset_mode is not None and getattr(autoreset_mode, "value", autoreset_mode) != \
             AUTORESET_MODE:
         raise ValueError("lfd's vector env resets an ended env inside the same step: "
