@@ -161,7 +161,9 @@ add_executable(lfd_cli ${LFD_CLI_SOURCES})
 set_target_properties(lfd_cli PROPERTIES OUTPUT_NAME lfd
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
   BUILD_RPATH "${CMAKE_BINARY_DIR}/lib" INSTALL_RPATH "$ORIGIN/../lib")
-target_link_libraries(lfd_cli PRIVATE lfd)
+# zlib: the deflate stream and CRC-32 of the PNG frames `lfd eval --frames` writes.
+find_package(ZLIB REQUIRED)
+target_link_libraries(lfd_cli PRIVATE lfd ZLIB::ZLIB)
 target_compile_options(lfd_cli PRIVATE ${LFD_WARNINGS})
 # Committed expert snapshots (experts/): the CLI looks in ../share/lfd/experts
 # beside its own executable, in an install and in the build tree alike (here

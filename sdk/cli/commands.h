@@ -59,6 +59,17 @@ struct EvalOptions {
   uint32_t episodes = 20;
   uint64_t seed = 1000000;
   bool json = false;
+  // Rendering (lfd_env_render): the first video_episodes episodes of the
+  // evaluation (the same seeds, so the same deterministic rollouts) drawn
+  // after the reset and after every step, into a video (ffmpeg) and/or PNG
+  // frames DIR/frame_<episode>_<step>.png.
+  std::string video;
+  std::string frames;
+  uint32_t video_episodes = 1;
+  uint32_t width = 480, height = 480;
+  double fps = 30.0;
+  std::string camera;  // "" = the env's default view
+  bool force = false;  // replace the video file / frames in an existing DIR
 };
 int run_eval(const EvalOptions& options);
 

@@ -1,8 +1,21 @@
 #include "handles.h"
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <vector>
 
 namespace lfd::cli {
+
+void write_file(const std::string& path, const std::string& bytes) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw Failure(LFD_E_IO, "cannot write '" + path + "': " + std::strerror(errno));
+  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  const int err = errno;
+  if (std::fclose(f) != 0 || !ok) {
+    throw Failure(LFD_E_IO, "cannot write '" + path + "': " + std::strerror(ok ? errno : err));
+  }
+}
 
 Env make_env(const std::string& spec) {
   lfd_env* env = nullptr;

@@ -57,6 +57,10 @@ std::vector<std::string> task_specs();
 lfd_eval_result evaluate(const lfd_policy* policy, lfd_env* env, uint32_t episodes,
                          uint64_t seed, lfd_progress_fn cb, void* user);
 
+// Writes bytes to path (created or replaced); LFD_E_IO naming the path and
+// the system's reason.
+void write_file(const std::string& path, const std::string& bytes);
+
 // Parses "key=value" items into a config (nullptr when items is empty).
 // A missing '=' is a UsageError.
 Config make_config(const std::vector<std::string>& items);

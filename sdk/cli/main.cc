@@ -347,6 +347,21 @@ int run(int argc, char** argv) {
       ->check(whole_at_least(1));
   eval->add_option("--seed", ev.seed, "episode i is reset with seed + i")->capture_default_str();
   eval->add_flag("--json", ev.json, "print the result as JSON");
+  eval->add_option("--video", ev.video,
+                   "also draw the first episode(s) into this video (ffmpeg; .mp4, .webm, .gif, "
+                   "...)");
+  eval->add_option("--frames", ev.frames,
+                   "also draw them as PNG files DIR/frame_<episode>_<step>.png");
+  eval->add_option("--video-episodes", ev.video_episodes,
+                   "episodes drawn (the evaluation's first ones)")
+      ->capture_default_str();
+  eval->add_option("--width", ev.width, "frame width in pixels")->capture_default_str();
+  eval->add_option("--height", ev.height, "frame height in pixels")->capture_default_str();
+  eval->add_option("--fps", ev.fps, "frames per second of the video")->capture_default_str();
+  eval->add_option("--camera", ev.camera,
+                   "camera to draw from (a camera of the model, or 'free'); default: the "
+                   "env's own view");
+  eval->add_flag("--force", ev.force, "replace the video file or the frames in DIR");
 
   InfoOptions in;
   CLI::App* info = app.add_subcommand("info", "Summarize a dataset (.lfdd) or policy (.lfdp)");

@@ -149,16 +149,6 @@ ChartSeries aggregate(size_t group, const std::vector<Points>& runs) {
   return s;
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw Failure(LFD_E_IO, "cannot write '" + path + "': " + std::strerror(errno));
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  const int err = errno;
-  if (std::fclose(f) != 0 || !ok) {
-    throw Failure(LFD_E_IO, "cannot write '" + path + "': " + std::strerror(ok ? errno : err));
-  }
-}
-
 }  // namespace
 
 int run_plot(const PlotOptions& o) {
@@ -230,7 +220,7 @@ int run_plot(const PlotOptions& o) {
     chart.panels.push_back(std::move(panel));
   }
 
-  write_text(o.out, render_svg(chart));
+  write_file(o.out, render_svg(chart));
   std::printf("wrote %s: %zu group%s from %zu file%s, %zu panel%s (%s)\n", o.out.c_str(),
               chart.groups.size(), chart.groups.size() == 1 ? "" : "s", tables.size(),
               tables.size() == 1 ? "" : "s", chart.panels.size(),
