@@ -35,7 +35,7 @@
            diffuse="0.6 0.6 0.6"/>
     <geom name="floor" type="plane" size="20 20 0.125" condim="3" material="grid"/>
     <body name="torso" pos="0 0 1.25">
-      <camera name="track" mode="trackcom" pos="0 -3.5 0.5" xyaxes="1 0 0 0 0.14 0.99"/>
+      <camera name="track" mode="trackcom" pos="0 -3.2 0.3" xyaxes="1 0 0 0 0.2 1"/>
       <joint name="rootx" class="root" type="slide" axis="1 0 0"/>
       <joint name="rootz" class="root" type="slide" axis="0 0 1" ref="1.25"/>
       <joint name="rooty" class="root" type="hinge" axis="0 1 0"/>
