@@ -27,6 +27,10 @@ void AdapterEnv::set_goal(const char*, const double*, uint32_t, float*) {
   raise(LFD_E_UNSUPPORTED, "%s has no mapping goals", shape().name.c_str());
 }
 
+void AdapterEnv::render(uint32_t, uint32_t, const char*, uint8_t*) {
+  raise(LFD_E_UNSUPPORTED, "%s does not render", shape().name.c_str());
+}
+
 lfd_status report_current_exception(const char* fn) noexcept {
   try {
     throw;
@@ -89,6 +93,11 @@ int32_t cb_expert(const float* obs, float* act, void* user) {
     std::lock_guard<std::mutex> lock(use_mutex(user));
     self(user)->expert_act(obs, act);
   });
+}
+
+int32_t cb_render(const char* camera, uint32_t width, uint32_t height, uint8_t* rgb,
+                  void* user) {
+  return exported(nullptr, [&] { self(user)->render(width, height, camera, rgb); });
 }
 
 void cb_destroy(void* user);
@@ -160,6 +169,7 @@ void* fill_callbacks(std::unique_ptr<AdapterEnv> env, lfd_env_callbacks* cb) {
   c.field_offsets = holder->offsets.empty() ? nullptr : holder->offsets.data();
   c.field_sizes = holder->sizes.empty() ? nullptr : holder->sizes.data();
   c.expert_act = s.has_expert ? cb_expert : nullptr;
+  c.render = s.has_render ? cb_render : nullptr;
   *cb = c;
   return holder.release();
 }
