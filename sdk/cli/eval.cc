@@ -107,7 +107,10 @@ Rendered render_episodes(const Policy& policy, Env& env, const EvalOptions& o) {
       write_file(o.frames + format("/frame_%03u_%05u.png", episode, step),
                  encode_png(o.width, o.height, rgb.data()));
     ++r.frames;
-    lfd_progress p = {sizeof(lfd_progress), 0, r.frames, 0, 0.0, NAN, NAN, nullptr};
+    lfd_progress p{};
+    p.struct_size = sizeof p;
+    p.done = r.frames;
+    p.loss = p.value = NAN;
     if (ProgressPrinter::callback(&p, &progress) != 0)
       throw Failure(LFD_E_CANCELLED, "interrupted while rendering");
   };

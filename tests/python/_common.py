@@ -53,6 +53,10 @@ class CliTestCase(unittest.TestCase):
     """A test case with a temporary folder and an exit-status assertion."""
 
     def setUp(self):
+        # A missing tool fails the test (it is a dependency, not an option).
+        self.assertTrue(CLI is not None and os.path.exists(CLI),
+                        "the lfd executable is not built (build the release preset, or set "
+                        "LFD_CLI)")
         self.tmp = tempfile.TemporaryDirectory()
         self.addCleanup(self.tmp.cleanup)
         self.dir = self.tmp.name

@@ -29,19 +29,19 @@ class AdapterEnvTest(unittest.TestCase):
             self.assertEqual(len(next_obs), obs_dim)
             self.assertTrue(math.isfinite(reward))
 
-    @unittest.skipUnless(available("mujoco"), "liblfd_mujoco not built")
     def test_mujoco_tasks(self):
+        self.assertTrue(available("mujoco"), "liblfd_mujoco is not built: the adapters are required")
         self.check_task("mujoco:hopper", 11, 3)
         self.check_task("mujoco:push", 31, 4)
         self.assertIn("sparse_progress", lfd.describe("mujoco:hopper"))
 
-    @unittest.skipUnless(available("bullet"), "liblfd_bullet not built")
     def test_bullet_tasks(self):
+        self.assertTrue(available("bullet"), "liblfd_bullet is not built: the adapters are required")
         self.check_task("bullet:cartpole", 4, 1)
         self.check_task("bullet:push", 17, 2)
 
-    @unittest.skipUnless(available("mujoco"), "liblfd_mujoco not built")
     def test_vec_env_of_an_adapter_task(self):
+        self.assertTrue(available("mujoco"), "liblfd_mujoco is not built: the adapters are required")
         def run(threads):
             with lfd.VecEnv("mujoco:hopper", 2, threads) as venv:
                 rows = [list(map(float, r)) for r in venv.reset(11)]

@@ -22,7 +22,6 @@ def configs(*items):
 
 
 
-@unittest.skipIf(CLI is None or not os.path.exists(CLI), "lfd executable not built")
 class CliTest(CliTestCase):
     def test_help_and_version(self):
         proc = run("--help")

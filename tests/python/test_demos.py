@@ -75,7 +75,6 @@ def level_stats(path):
         return out, ds.metadata()
 
 
-@unittest.skipIf(CLI is None or not os.path.exists(CLI), "lfd executable not built")
 class DemosTest(CliTestCase):
     def generate(self, env, levels, *extra, out="d.lfdd"):
         proc = run("demos", "generate", "--env", env, "--levels", ",".join(levels), *extra,

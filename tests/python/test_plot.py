@@ -22,7 +22,6 @@ def points(element):
     return out
 
 
-@unittest.skipIf(CLI is None or not os.path.exists(CLI), "lfd executable not built")
 class PlotTest(CliTestCase):
     def write_curve(self, name, rows, header=HEADER):
         """rows: dicts of column -> value (missing or None = empty cell)."""
