@@ -183,11 +183,16 @@ int run_eval(const EvalOptions& o) {
   std::printf("success   %s\n", percent(r.success_rate).c_str());
   std::printf("length    %.1f\n", r.mean_length);
   if (rendering) {
-    const std::string what = format("%llu frames of %ux%u from episode%s %llu..%llu",
+    // The drawn episodes replay the evaluation's first ones: name them by seed.
+    const std::string seeds =
+        rendered.episodes > 1
+            ? format("seeds %llu..%llu", static_cast<unsigned long long>(o.seed),
+                     static_cast<unsigned long long>(o.seed + rendered.episodes - 1))
+            : format("seed %llu", static_cast<unsigned long long>(o.seed));
+    const std::string what = format("%llu frames of %ux%u, %u episode%s (%s)",
                                     static_cast<unsigned long long>(rendered.frames), o.width,
-                                    o.height, rendered.episodes > 1 ? "s" : "",
-                                    static_cast<unsigned long long>(o.seed),
-                                    static_cast<unsigned long long>(o.seed + rendered.episodes - 1));
+                                    o.height, rendered.episodes, rendered.episodes > 1 ? "s" : "",
+                                    seeds.c_str());
     if (!o.video.empty())
       std::printf("video     %s (%s, %g fps)\n", o.video.c_str(), what.c_str(), o.fps);
     if (!o.frames.empty())
