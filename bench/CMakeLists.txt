@@ -49,4 +49,9 @@ if(LFD_BUILD_TESTS AND TARGET lfd_mujoco)
       COMMAND sh -c "rm -rf '${dir}' && env SKIP_BUILD=1 JOBS=2 ${vars} RAW='${dir}/raw' OUT='${dir}/table.md' WORK='${dir}/work' '${CMAKE_SOURCE_DIR}/bench/${script}' '${CMAKE_BINARY_DIR}' && test -s '${dir}/table.md'")
     set_tests_properties(bench_smoke.${name} PROPERTIES LABELS bench TIMEOUT 600)
   endforeach()
+  # The interchange table's driver (Python; its own flags): 2000 steps, one repeat.
+  find_program(LFD_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  add_test(NAME bench_smoke.interop
+    COMMAND sh -c "rm -rf '${smoke}/interop' && mkdir -p '${smoke}/interop' && '${LFD_SYSTEM_PYTHON}' '${CMAKE_SOURCE_DIR}/bench/run_interop_bench.py' --build '${CMAKE_BINARY_DIR}' --steps 2000 --repeats 1 --out '${smoke}/interop/table.md' && test -s '${smoke}/interop/table.md'")
+  set_tests_properties(bench_smoke.interop PROPERTIES LABELS bench TIMEOUT 600)
 endif()
