@@ -22,6 +22,15 @@
 #include "lfd/lfd_mujoco.h"
 #include "mujoco/mj_test_util.h"
 
+// LeakSanitizer (GCC 12's) crashes at exit in this binary ("Tracer caught
+// signal 11") reading a dynamic-TLS entry with a garbage range once Mesa's
+// driver is loaded beside MuJoCo: its TLS scan is turned off here. That only
+// makes it stricter (pointers kept in TLS alone would be reported, nothing is
+// hidden), and glibc's own one-time table of dlopen'ed objects, which it then
+// reports, is suppressed. No effect without the sanitizers.
+extern "C" const char* __lsan_default_options() { return "use_tls=0"; }
+extern "C" const char* __lsan_default_suppressions() { return "leak:add_to_global_resize\n"; }
+
 namespace {
 
 using Frame = std::vector<uint8_t>;
