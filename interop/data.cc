@@ -97,6 +97,25 @@ std::string lfd_record(const Data& d) {
   return j.dump();
 }
 
+namespace {
+// A whole number of the record within [lo, hi]: JSON integers only (a float
+// such as 7.7e23 cast to an integer is undefined behaviour, and a level or a
+// flag is never fractional). LFD_E_FORMAT naming the key otherwise.
+int64_t record_whole(const nlohmann::json& v, int64_t lo, int64_t hi, const char* key,
+                     const std::string& where) {
+  if (v.is_number_unsigned()) {
+    const uint64_t u = v.get<uint64_t>();
+    if (u <= static_cast<uint64_t>(hi) && static_cast<int64_t>(u) >= lo) return static_cast<int64_t>(u);
+  } else if (v.is_number_integer()) {
+    const int64_t i = v.get<int64_t>();
+    if (i >= lo && i <= hi) return i;
+  }
+  fail(LFD_E_FORMAT, "%s: the lfd record's %s holds %s; expected a whole number in [%lld, %lld]",
+       where.c_str(), key, v.dump().substr(0, 40).c_str(), static_cast<long long>(lo),
+       static_cast<long long>(hi));
+}
+}  // namespace
+
 void apply_lfd_record(const std::string& text, Data& d, const std::string& where) {
   nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("lfd_record"))
@@ -110,17 +129,20 @@ void apply_lfd_record(const std::string& text, Data& d, const std::string& where
            where.c_str(), levels.is_array() ? levels.size() : 0,
            flags.is_array() ? flags.size() : 0, n);
     for (size_t i = 0; i < n; ++i) {
-      d.episodes[i].level = levels[i].get<int32_t>();
-      d.episodes[i].end_flags = flags[i].get<uint32_t>();
+      d.episodes[i].level = static_cast<int32_t>(record_whole(levels[i], -1, INT32_MAX, "levels", where));
+      d.episodes[i].end_flags =
+          static_cast<uint32_t>(record_whole(flags[i], 0, UINT32_MAX, "end_flags", where));
     }
     d.levels_given = true;
-    d.n_actions = j.at("n_actions").get<uint32_t>();
+    d.n_actions = static_cast<uint32_t>(record_whole(j.at("n_actions"), 0, UINT32_MAX, "n_actions", where));
     d.env_spec = j.at("env_spec").get<std::string>();
     d.metadata = j.at("metadata").get<std::map<std::string, std::string>>();
     d.fields.clear();
     for (const auto& f : j.at("fields"))
-      d.fields.push_back(Field{f.at(0).get<std::string>(), f.at(1).get<uint32_t>(),
-                               f.at(2).get<uint32_t>()});
+      d.fields.push_back(
+          Field{f.at(0).get<std::string>(),
+                static_cast<uint32_t>(record_whole(f.at(1), 0, UINT32_MAX, "fields", where)),
+                static_cast<uint32_t>(record_whole(f.at(2), 0, UINT32_MAX, "fields", where))});
     if (d.n_actions == 0) {
       d.act_low = floats_of(j.at("action_low"), d.act_dim, "action_low", where);
       d.act_high = floats_of(j.at("action_high"), d.act_dim, "action_high", where);

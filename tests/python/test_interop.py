@@ -423,6 +423,19 @@ class MalformedInputTest(Tmp):
         self.assertRefused(lfd.E_FORMAT, lambda: lfd.Dataset.from_file(bad), "line 2", "act_0")
         write_file(bad, "episode,obs_0,act_0\n0,1,2,3\n")
         self.assertRefused(lfd.E_FORMAT, lambda: lfd.Dataset.from_file(bad), "4 cells")
+        # The lfd record's whole numbers must be JSON integers in range (interop_csv_fuzz
+        # found a level of 7.7e23, cast to int32: undefined behaviour, a crash in the fuzzer).
+        ds.to_file(self.path("rec.csv"), "csv")
+        text = read_bytes(self.path("rec.csv")).decode()
+        record = text.splitlines()[0]
+        self.assertTrue(record.startswith("# lfd {"), record[:40])
+        for key, value in (("levels", "7.7e23"), ("levels", "0.5"), ("end_flags", "-1"),
+                           ("levels", "4294967296")):
+            j = json.loads(record[len("# lfd "):])
+            j[key][0] = json.loads(value)
+            write_file(bad, "# lfd " + json.dumps(j) + "\n" + text.split("\n", 1)[1])
+            self.assertRefused(lfd.E_FORMAT, lambda: lfd.Dataset.from_file(bad), key,
+                               "whole number")
 
     def test_special_files_are_refused_without_blocking(self):
         fifo = self.path("pipe.csv")
