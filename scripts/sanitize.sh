@@ -18,7 +18,8 @@ cmake --build --preset asan
 # budget) run in the release suite; under the sanitizers they would spend a third of this
 # phase's time on the same code paths their learners' other tests (resume bit for bit, gradient
 # checks, refusals) already run sanitized. LFD_SANITIZE_ALL=1 runs them too.
-quality='^(IrpoTest\.BeatsBehaviorCloningOnNoisyDemonstrations|SprinqlTest\.BeatsBcOnAllLevelsOnARankedBuiltinTask|SoftguideTest\.ReachesTheSparseGoalWherePpoDoesNot|VinsTest\.ValueIsConservativeOffTheDemosAndVinsRecoversWhereBcDoesNot|PpoLearnerTest\.GaussianPpoSolvesPendulum|BcLearning\.PointReachFromExpertReaches95Percent|BcLearning\.DiscreteMountainCarIsSolved|DwbcTest\.DiscriminatorTellsTheExpertApartAndThePolicyReachesTheFlag|PpoCartpole\.SolvesWithinBudget)$'
+# python_test_curves trains each of the twelve learners once, to check its curve file.
+quality='^(python_test_curves|IrpoTest\.BeatsBehaviorCloningOnNoisyDemonstrations|SprinqlTest\.BeatsBcOnAllLevelsOnARankedBuiltinTask|SoftguideTest\.ReachesTheSparseGoalWherePpoDoesNot|VinsTest\.ValueIsConservativeOffTheDemosAndVinsRecoversWhereBcDoesNot|PpoLearnerTest\.GaussianPpoSolvesPendulum|BcLearning\.PointReachFromExpertReaches95Percent|BcLearning\.DiscreteMountainCarIsSolved|DwbcTest\.DiscriminatorTellsTheExpertApartAndThePolicyReachesTheFlag|PpoCartpole\.SolvesWithinBudget)$'
 skip=()
 if [[ ${LFD_SANITIZE_ALL:-0} != 1 ]]; then
   skip=(-E "$quality")
