@@ -906,8 +906,11 @@ LFD_API lfd_status lfd_learner_add_demonstrations(lfd_learner* learner,
 LFD_API lfd_status lfd_learner_set_env(lfd_learner* learner, lfd_env* env);
 
 /** Trains until `budget` more units (gradient steps offline, env steps
- *  online; 0 = the learner's configured default) are done or the learner
- *  finishes. cb (may be NULL) is called about every 100 ms of work.
+ *  online; 0 = the learner's configured default, or what is left of it for
+ *  a learner that has trained, e.g. one loaded from a checkpoint) are done
+ *  or the learner finishes. cb (may be NULL) is called about every 100 ms
+ *  of work; its LFD_PROGRESS_PAUSE answer stops at the next resume point
+ *  (see lfd_progress_fn).
  *  Errors: LFD_E_INVALID_HANDLE, LFD_E_BUSY, LFD_E_STATE (no
  *  demonstrations / env), LFD_E_CANCELLED, LFD_E_NUMERIC (diverged: the
  *  learner is rolled back to its last finite state), LFD_E_CALLBACK. */

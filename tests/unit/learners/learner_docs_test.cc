@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "core/text.h"
 #include "learners/learner_registry.h"
 
@@ -100,9 +101,19 @@ TEST(LearnerDocs, EveryKeyAndDefaultIsTheOneTheLearnerUses) {
           << "'" << kv.first << "': the learner uses '" << kv.second << "', " << path
           << " says '" << it->second << "'";
     }
-    for (const auto& kv : doc)
-      EXPECT_TRUE(used.count(kv.first))
-          << path << " documents '" << kv.first << "', which the learner does not read";
+    for (const auto& kv : doc) {
+      if (used.count(kv.first)) continue;
+      // A key read only when given (bc's and vins's curve keys): given its
+      // documented default, the learner must accept it and resolve it.
+      std::string value = described_in_words(kv.second) ? "" : kv.second;
+      if (value == "\"\"") value = "";
+      bool read = false;
+      try {
+        read = make_learner(info.name, Config{{kv.first, value}})->resolved_config().count(kv.first);
+      } catch (const Error&) {
+      }
+      EXPECT_TRUE(read) << path << " documents '" << kv.first << "', which the learner does not read";
+    }
   }
 }
 
