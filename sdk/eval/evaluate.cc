@@ -76,7 +76,12 @@ void record(Env& env, const Policy* policy, const RecordOptions& opt, Dataset& d
   if (policy) {
     check_compatible(*policy, env);
   } else if (!es.has_expert && opt.random_prob < 1.0f) {
-    fail(LFD_E_UNSUPPORTED, "env '%s' has no scripted expert; pass a policy", es.name.c_str());
+    // An attached world's demonstrations come from the host's own loop.
+    const bool attached = es.name == "mujoco:attached" || es.name == "bullet:attached";
+    fail(LFD_E_UNSUPPORTED, "env '%s' has no scripted expert; pass a policy%s", es.name.c_str(),
+         attached ? ", or record the host's own loop with lfd_mujoco_recorder_* / "
+                    "lfd_bullet_recorder_* (docs/envs/)"
+                  : "");
   }
   if (!(opt.noise >= 0.0f) || !std::isfinite(opt.noise))
     fail(LFD_E_INVALID_ARGUMENT, "noise is %g; expected a finite value >= 0",

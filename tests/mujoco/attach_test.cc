@@ -110,6 +110,16 @@ TEST(Attach, GoalsDrawnAtResetAndSetByTheHost) {
   EXPECT_EQ(lfd_mujoco_env_set_goal(task, "x", on, 1, obs), LFD_E_UNSUPPORTED);
   EXPECT_NE(std::string(lfd_last_error()).find("lfd_mujoco_env_attach"), std::string::npos);
   lfd_env_destroy(task);
+  // lfd_record without a policy: an attached world has no expert; the
+  // message points at the recorder, the way a host records its own loop.
+  lfd_dataset* none = nullptr;
+  ASSERT_EQ(lfd_dataset_create_for_env(env, &none), LFD_OK);
+  lfd_record_options ro = LFD_RECORD_OPTIONS_INIT;
+  ro.episodes = 1;
+  EXPECT_EQ(lfd_record(env, nullptr, &ro, none, nullptr, nullptr), LFD_E_UNSUPPORTED);
+  EXPECT_NE(std::string(lfd_last_error()).find("lfd_mujoco_recorder_"), std::string::npos)
+      << lfd_last_error();
+  lfd_dataset_destroy(none);
   ASSERT_EQ(lfd_env_destroy(env), LFD_OK);
 
   // The recorder: the host's goal is observed and judged.
