@@ -22,22 +22,13 @@ class AttachedEnv : public lfd_adapter::AdapterEnv {
       : world_(world), map_(world, m) {
     const uint32_t horizon = static_cast<uint32_t>(opts.get_int(
         "horizon", m.horizon, 0, 100000000, "steps per episode (0 = none; default: mapping)"));
-    max_position_ = opts.get_double("max_position", kDefaultMaxPosition, 1e-3, 1e5,
-                                    "a body farther from the origin (m) is a sim failure");
-    max_velocity_ = opts.get_double("max_velocity", kDefaultMaxVelocity, 1e-3, 1e5,
-                                    "a faster body (m/s, rad/s) is a sim failure");
+    limits_ = read_body_limits(opts);
     const WorldBodies& bodies = map_.bodies();
     initial_.assign(bodies.state_dim(), 0.0);
     bodies.get(initial_.data());
     start_ = initial_;
     pre_state_ = initial_;
-    shape_.name = "bullet:attached";
-    shape_.obs_dim = map_.obs_dim();
-    shape_.act_dim = map_.act_dim();
-    shape_.fields = map_.fields();
-    shape_.low.assign(shape_.act_dim, -1.0f);
-    shape_.high.assign(shape_.act_dim, 1.0f);
-    shape_.horizon = horizon;
+    shape_ = map_.env_shape("bullet:attached", horizon);
     shape_.state_dim = bodies.state_dim() + 1 + map_.state_dim();
     last_obs_.assign(shape_.obs_dim, 0.0f);
   }
@@ -59,12 +50,12 @@ class AttachedEnv : public lfd_adapter::AdapterEnv {
   void step(const float* act, float* obs, float* reward, uint32_t* end_flags) override {
     WorldBodies& bodies = map_.bodies();
     bodies.get(pre_state_.data());
-    bool ok = bodies.healthy(max_position_, max_velocity_);
+    bool ok = bodies.healthy(limits_.max_position, limits_.max_velocity);
     const btScalar dt = static_cast<btScalar>(map_.timestep());
     for (int k = 0; ok && k < map_.substeps(); ++k) {
       map_.apply(act);
       world_->stepSimulation(dt, 0, dt);
-      ok = bodies.healthy(max_position_, max_velocity_);
+      ok = bodies.healthy(limits_.max_position, limits_.max_velocity);
     }
     if (!ok) {
       bodies.set(pre_state_.data());
@@ -116,8 +107,7 @@ class AttachedEnv : public lfd_adapter::AdapterEnv {
 
   btDiscreteDynamicsWorld* world_;
   WorldMapping map_;
-  double max_position_ = kDefaultMaxPosition;
-  double max_velocity_ = kDefaultMaxVelocity;
+  BodyLimits limits_;
   std::vector<double> initial_, start_, pre_state_;
   std::vector<float> last_obs_;
   lfd_adapter::EnvShape shape_;

@@ -12,33 +12,23 @@ namespace {
 class BtRecordSource : public lfd_adapter::RecordSource {
  public:
   BtRecordSource(btDiscreteDynamicsWorld* world, const Mapping& m, lfd_adapter::Options& opts)
-      : map_(world, m) {
-    max_position_ = opts.get_double("max_position", kDefaultMaxPosition, 1e-3, 1e5,
-                                    "a body farther from the origin (m) is a sim failure");
-    max_velocity_ = opts.get_double("max_velocity", kDefaultMaxVelocity, 1e-3, 1e5,
-                                    "a faster body (m/s, rad/s) is a sim failure");
-    shape_.name = "bullet recorder";
-    shape_.obs_dim = map_.obs_dim();
-    shape_.act_dim = map_.act_dim();
-    shape_.fields = map_.fields();
-    shape_.low.assign(shape_.act_dim, -1.0f);
-    shape_.high.assign(shape_.act_dim, 1.0f);
-    shape_.horizon = map_.horizon();
-  }
+      : map_(world, m),
+        limits_(read_body_limits(opts)),
+        shape_(map_.env_shape("bullet recorder", map_.horizon())) {}
 
   const lfd_adapter::EnvShape& shape() const override { return shape_; }
 
   void check_start() const override {
-    if (!map_.bodies().healthy(max_position_, max_velocity_))
+    if (!map_.bodies().healthy(limits_.max_position, limits_.max_velocity))
       lfd_adapter::raise(LFD_E_NUMERIC,
                          "a body of the host's world is not finite or beyond the bounds "
                          "(max_position %g m, max_velocity %g m/s); cannot begin there",
-                         max_position_, max_velocity_);
+                         limits_.max_position, limits_.max_velocity);
   }
 
   void begin() override { map_.begin_episode(); }
   void mark() override {}
-  bool failed() const override { return !map_.bodies().healthy(max_position_, max_velocity_); }
+  bool failed() const override { return !map_.bodies().healthy(limits_.max_position, limits_.max_velocity); }
   void observe(float* obs) override { map_.observe(obs); }
 
   void evaluate(const float* act, float* reward, uint32_t* end_flags) override {
@@ -52,8 +42,7 @@ class BtRecordSource : public lfd_adapter::RecordSource {
 
  private:
   WorldMapping map_;
-  double max_position_ = kDefaultMaxPosition;
-  double max_velocity_ = kDefaultMaxVelocity;
+  BodyLimits limits_;
   lfd_adapter::EnvShape shape_;
 };
 

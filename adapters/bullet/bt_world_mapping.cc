@@ -26,6 +26,27 @@ btVector3 quantity(const btRigidBody* b, Quantity q) {
 
 }  // namespace
 
+BodyLimits read_body_limits(lfd_adapter::Options& opts) {
+  BodyLimits l;
+  l.max_position = opts.get_double("max_position", kDefaultMaxPosition, 1e-3, 1e5,
+                                   "a body farther from the origin (m) is a sim failure");
+  l.max_velocity = opts.get_double("max_velocity", kDefaultMaxVelocity, 1e-3, 1e5,
+                                   "a faster body (m/s, rad/s) is a sim failure");
+  return l;
+}
+
+lfd_adapter::EnvShape WorldMapping::env_shape(const char* name, uint32_t horizon) const {
+  lfd_adapter::EnvShape s;
+  s.name = name;
+  s.obs_dim = obs_dim();
+  s.act_dim = act_dim();
+  s.fields = fields();
+  s.low.assign(s.act_dim, -1.0f);
+  s.high.assign(s.act_dim, 1.0f);
+  s.horizon = horizon;
+  return s;
+}
+
 WorldMapping::WorldMapping(btDiscreteDynamicsWorld* world, const Mapping& m)
     : world_(world),
       mb_world_(as_multibody_world(world)),

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "adapter_env.h"
+#include "adapter_options.h"
 #include "adapter_rng.h"
 #include "bt_mapping.h"
 #include "world_bodies.h"
@@ -24,6 +25,15 @@ class btMultiBody;
 class btMultiBodyDynamicsWorld;
 
 namespace lfd_bullet {
+
+// The sim-failure bounds on the host's bodies: the options max_position
+// (m) and max_velocity (m/s, rad/s), read the same way by every attached
+// path (the env and the recorder).
+struct BodyLimits {
+  double max_position = kDefaultMaxPosition;
+  double max_velocity = kDefaultMaxVelocity;
+};
+BodyLimits read_body_limits(lfd_adapter::Options& opts);
 
 class WorldMapping {
  public:
@@ -42,6 +52,9 @@ class WorldMapping {
   double timestep() const { return timestep_; }
   int substeps() const { return substeps_; }
   uint32_t horizon() const { return horizon_; }
+  // The shape the mapping gives an env named `name`: its observation and
+  // fields, one action per action line in [-1, 1], and `horizon`.
+  lfd_adapter::EnvShape env_shape(const char* name, uint32_t horizon) const;
   // Every dynamic body of the world (state, health check).
   WorldBodies& bodies() { return bodies_; }
   const WorldBodies& bodies() const { return bodies_; }
