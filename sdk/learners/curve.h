@@ -116,6 +116,19 @@ class CurveRecorder {
   bool eval_env_failed_ = false;
 };
 
+// The recorder's clock running for a scope: resumed on construction, paused
+// when the scope ends, by return or by exception.
+class CurveClock {
+ public:
+  explicit CurveClock(CurveRecorder& c) : c_(c) { c_.resume_clock(); }
+  ~CurveClock() { c_.pause_clock(); }
+  CurveClock(const CurveClock&) = delete;
+  CurveClock& operator=(const CurveClock&) = delete;
+
+ private:
+  CurveRecorder& c_;
+};
+
 }  // namespace lfd
 
 #endif  // LFD_SDK_LEARNERS_CURVE_H_

@@ -299,11 +299,7 @@ TrainReport BcLearner::iterate(uint64_t budget_left, ProgressReporter& progress)
   progress.set_names("loss", "best validation loss");
   TrainReport report;
   if (sampler_.epoch_done()) sampler_.shuffle(rng_);
-  curve_.resume_clock();
-  struct PauseClock {
-    CurveRecorder& c;
-    ~PauseClock() { c.pause_clock(); }
-  } pause_clock{curve_};
+  const CurveClock clock(curve_);
   const nn::Vector start_params = pi_.params();
   const uint64_t start_steps = steps_;
   while (!sampler_.epoch_done() && steps_ < max_steps_ &&

@@ -243,10 +243,10 @@ TrainReport DemoDiceLearner::iterate(uint64_t budget_left, ProgressReporter& pro
   prepare();
   started_ = true;
   progress.set_names("actor loss", "nu loss");
-  curve_.resume_clock();
-  uint64_t n = std::min<uint64_t>(1000, max_steps_ - steps_);
-  if (budget_left > 0) n = std::min(n, budget_left);
-  try {
+  {
+    const CurveClock clock(curve_);  // paused at the end of the block, also by a throw
+    uint64_t n = std::min<uint64_t>(1000, max_steps_ - steps_);
+    if (budget_left > 0) n = std::min(n, budget_left);
     for (uint64_t i = 0; i < n; ++i) {
       step();
       progress.report(steps_, last_actor_loss_, last_nu_loss_);
@@ -257,11 +257,7 @@ TrainReport DemoDiceLearner::iterate(uint64_t budget_left, ProgressReporter& pro
       row.values = {last_c_loss_, last_nu_loss_, last_actor_loss_};
       curve_.record(env_, row, [this] { return export_policy(); });
     }
-  } catch (...) {
-    curve_.pause_clock();
-    throw;
   }
-  curve_.pause_clock();
   ++iteration_;
   TrainReport report;
   report.finished = finished();

@@ -226,10 +226,10 @@ TrainReport DwbcLearner::iterate(uint64_t budget_left, ProgressReporter& progres
   prepare();
   started_ = true;
   progress.set_names("policy loss", "discriminator loss");
-  curve_.resume_clock();
-  uint64_t n = std::min<uint64_t>(1000, max_steps_ - steps_);
-  if (budget_left > 0) n = std::min(n, budget_left);
-  try {
+  {
+    const CurveClock clock(curve_);  // paused at the end of the block, also by a throw
+    uint64_t n = std::min<uint64_t>(1000, max_steps_ - steps_);
+    if (budget_left > 0) n = std::min(n, budget_left);
     for (uint64_t i = 0; i < n; ++i) {
       step();
       progress.report(steps_, last_policy_loss_, last_d_loss_);
@@ -242,11 +242,7 @@ TrainReport DwbcLearner::iterate(uint64_t budget_left, ProgressReporter& progres
       row.values = {last_policy_loss_, last_d_loss_, de, dO};
       curve_.record(env_, row, [this] { return export_policy(); });
     }
-  } catch (...) {
-    curve_.pause_clock();
-    throw;
   }
-  curve_.pause_clock();
   ++iteration_;
   TrainReport report;
   report.finished = finished();

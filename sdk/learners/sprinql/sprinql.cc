@@ -484,10 +484,10 @@ TrainReport SoftQLearner::iterate(uint64_t budget_left, ProgressReporter& progre
   } else {
     progress.set_stage(uses_reward() ? "soft-q" : "");
     progress.set_names("critic loss", "actor loss");
-    curve_.resume_clock();
-    uint64_t n = std::min<uint64_t>(chunk, max_steps_ - steps_);
-    if (budget_left > 0) n = std::min(n, budget_left);
-    try {
+    {
+      const CurveClock clock(curve_);  // paused at the end of the block, also by a throw
+      uint64_t n = std::min<uint64_t>(chunk, max_steps_ - steps_);
+      if (budget_left > 0) n = std::min(n, budget_left);
       for (uint64_t i = 0; i < n; ++i) {
         step();
         progress.report(steps_done(), losses_.critic, losses_.actor);
@@ -497,11 +497,7 @@ TrainReport SoftQLearner::iterate(uint64_t budget_left, ProgressReporter& progre
       row.values = {losses_.critic, losses_.dm, losses_.rr, losses_.cql, losses_.v0,
                     losses_.actor, temperature()};
       if (curve_.enabled()) curve_.record(env_, row, [this] { return export_policy(); });
-    } catch (...) {
-      curve_.pause_clock();
-      throw;
     }
-    curve_.pause_clock();
     report.loss = losses_.critic;
     report.validation_loss = losses_.actor;
   }

@@ -398,11 +398,7 @@ TrainReport VinsLearner::iterate(uint64_t budget_left, ProgressReporter& progres
          kOwner);
   started_ = true;
   TrainReport report;
-  curve_.resume_clock();
-  struct PauseClock {
-    CurveRecorder& c;
-    ~PauseClock() { c.pause_clock(); }
-  } pause_clock{curve_};
+  const CurveClock clock(curve_);
   if (!bc_->finished()) {
     // Stage 1: the BC policy (one epoch of the bc learner).
     progress.set_stage("bc");
