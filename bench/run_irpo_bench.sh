@@ -2,8 +2,9 @@
 # IRPO against its baselines on imperfect demonstrations (docs/results/irpo.md).
 #
 #   bench/run_irpo_bench.sh [BUILD_DIR]        (default build/bench)
-#   PARTS="main ablations lambda k4" (default) picks the parts (k4: IRPO with 4
-#   iterations, for the per-iteration curves of iterations 1-4); JOBS=2 runs two at
+#   PARTS="main ablations lambda k4 warm" (default) picks the parts (k4: IRPO with 4
+#   iterations, for the per-iteration curves of iterations 1-4; warm: IRPO with
+#   clone_from=best, lfd's option); JOBS=2 runs two at
 #   a time; STEPS=400000 is every RL method's env-step budget; TASKS_MAIN /
 #   TASKS_ABL / TASKS_LAMBDA and SEEDS_MAIN / SEEDS_OTHER narrow a run;
 #   REPORT_ONLY=1 only rewrites the table; SKIP_BUILD=1 uses BUILD_DIR as it is; RAW, OUT and WORK move the raw
@@ -22,7 +23,7 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${1:-$ROOT/build/bench}"
-PARTS="${PARTS:-main ablations lambda k4}"
+PARTS="${PARTS:-main ablations lambda k4 warm}"
 JOBS="${JOBS:-2}"
 STEPS="${STEPS:-400000}"
 TASKS_MAIN="${TASKS_MAIN:-hopper halfcheetah reach push}"
@@ -92,6 +93,7 @@ method_args() {  # method task seed csv -> capi_offline_bench arguments (without
     proto) echo "$one --config kl_schedule=ema" ;;
     irpo) echo "$it" ;;
     irpo_noboost) echo "$it --config boost_by=off" ;;
+    irpo_warm) echo "$it --config clone_from=best" ;;
     irpo_k4) echo "$rl --config iterations=4" ;;
     irpo_nof) echo "$it --config boost_by=none" ;;
     irpo_smooth) echo "$it --config boost_by=smoothness" ;;
@@ -143,6 +145,10 @@ for part in $PARTS; do
         for t in $TASKS_ABL; do
           for m in irpo_nof irpo_smooth; do add "$t" "$m" "$s"; done
         done
+      done ;;
+    warm)
+      for s in $SEEDS_MAIN; do
+        for t in $TASKS_MAIN; do add "$t" irpo_warm "$s"; done
       done ;;
     k4)
       for s in $SEEDS_OTHER; do

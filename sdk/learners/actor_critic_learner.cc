@@ -42,7 +42,8 @@ void ActorCriticLearner::set_env(Env* env) {
 
 ActorCriticLearner::FreshModel ActorCriticLearner::build_model(const std::vector<Dataset>& demos,
                                                                const BcInitOptions& bc,
-                                                               uint64_t seed) const {
+                                                               uint64_t seed,
+                                                               const ModelStart* start) const {
   const EnvShape shape = EnvShape::of(env_->spec());
   const bool clone = bc.steps > 0;
   if (clone) check_bc_init_demos(demos, shape.obs_dim, shape.act_space, env_->spec().name, owner_);
@@ -53,11 +54,19 @@ ActorCriticLearner::FreshModel ActorCriticLearner::build_model(const std::vector
   FreshModel m{shape, rl::ActorCritic(net, init),
                rl::Collector(set_.collector, shape.obs_dim, set_.num_envs, shape.state_dim),
                BcInitStats(), std::string()};
+  if (start != nullptr) {
+    if (start->ac->num_params() != m.ac.num_params())
+      fail(LFD_E_STATE, "%s: the model to start from has %zu parameters, this env's %zu", owner_,
+           start->ac->num_params(), m.ac.num_params());
+    m.ac = *start->ac;
+    m.collector.set_stats(*start->obs_stats, *start->return_stats);
+  }
   if (clone) {
     const Transitions t = Transitions::from(demos);
     // The cloned policy sees its inputs normalized as the rollouts will
-    // normalize them: by statistics that start from the demonstrations.
-    if (set_.collector.normalize_obs) m.collector.seed_obs_stats(t.obs);
+    // normalize them: by statistics that start from the demonstrations (or,
+    // from a given model, by that model's own).
+    if (set_.collector.normalize_obs && start == nullptr) m.collector.seed_obs_stats(t.obs);
     const BcInitData d = bc_init_data(t, shape.act_space,
                                       set_.collector.normalize_obs ? &m.collector.obs_stats()
                                                                    : nullptr);

@@ -81,6 +81,15 @@ class ActorCriticLearner : public Learner {
   // clones anew in every iteration): a model for env_ initialized from
   // `seed`, its collector, and with bc.steps > 0 the statistics seeded with
   // `demos` and the policy cloned from them (minibatch order from `seed`).
+  // With `start` the model is a copy of start->ac instead of a new one, its
+  // observation statistics start->obs_stats (not seeded with `demos`: the
+  // copied networks expect inputs normalized as before) and its return
+  // statistics start->return_stats; cloning then fine-tunes that copy.
+  struct ModelStart {
+    const rl::ActorCritic* ac;
+    const RunningNormalizer* obs_stats;
+    const RunningNormalizer* return_stats;
+  };
   struct FreshModel {
     EnvShape shape;
     rl::ActorCritic ac;
@@ -89,7 +98,7 @@ class ActorCriticLearner : public Learner {
     std::string digest;  // demos_digest(demos) when cloned
   };
   FreshModel build_model(const std::vector<Dataset>& demos, const BcInitOptions& bc,
-                         uint64_t seed) const;
+                         uint64_t seed, const ModelStart* start = nullptr) const;
   // Makes m the learner's model (shape, model, collector, cloning stats,
   // env name; prepared_ set). Cannot fail.
   void adopt_model(FreshModel&& m);

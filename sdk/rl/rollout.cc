@@ -164,6 +164,14 @@ void Collector::seed_obs_stats(const nn::Matrix& obs) {
   obs_stats_.update(obs.data(), static_cast<uint64_t>(obs.cols()));  // columns are its rows
 }
 
+void Collector::set_stats(const RunningNormalizer& obs, const RunningNormalizer& ret) {
+  if (obs.dim() != obs_stats_.dim() || ret.dim() != ret_stats_.dim())
+    fail(LFD_E_DIMENSION, "set_stats: statistics of %u and %u values, the collector's %u and %u",
+         obs.dim(), ret.dim(), obs_stats_.dim(), ret_stats_.dim());
+  obs_stats_ = obs;
+  ret_stats_ = ret;
+}
+
 void Collector::describe(StateArchive& ar) {
   uint64_t num_envs = num_envs_, state_dim = state_dim_, obs_dim = obs_dim_;
   ar.pack("collector", has_state_, num_envs, state_dim, obs_dim);

@@ -89,6 +89,9 @@ class Collector {
   // the policy had seen them (BC initialization seeds them with the
   // demonstrations). LFD_E_DIMENSION for another row count.
   void seed_obs_stats(const nn::Matrix& obs);
+  // Replaces the observation and return statistics (a model carried over
+  // from another collector). LFD_E_DIMENSION for another observation size.
+  void set_stats(const RunningNormalizer& obs, const RunningNormalizer& ret);
   const RunningNormalizer& return_stats() const { return ret_stats_; }
   const CollectorOptions& options() const { return opt_; }
   uint32_t num_envs() const { return num_envs_; }

@@ -77,6 +77,7 @@ IrpoLearner::IrpoLearner(const Config& cfg) : ActorCriticLearner(kOwner) {
   boost_.scope = parse_boost_scope(r.get_choice("boost_scope", "key", {"key", "global"}));
   boost_.cell = r.get_double("boost_cell", 0.05, 1e-9, 1e9);
   boost_episodes_ = static_cast<uint32_t>(r.get_int("boost_episodes", 0, 0, 1 << 20));
+  clone_from_best_ = r.get_choice("clone_from", "scratch", {"scratch", "best"}) == "best";
   // The `imitation` library's BC, as the authors ran it (docs/learners/irpo.md).
   BcInitOptions bc;
   bc.steps = 5000;
@@ -179,7 +180,12 @@ TrainReport IrpoLearner::clone(ProgressReporter& progress) {
   progress.set_names("bc loss", "training return");
   // Everything on copies: a failure (or a cancel) leaves the learner as it was.
   std::vector<Dataset> d = {merged(demos_)};
-  FreshModel m = build_model(d, set_.bc_init, set_.seed ^ (kCloneSalt * (k_ + 1)));
+  // Iterations after the first clone onto a new model (the paper) or, with
+  // clone_from=best, onto a copy of the best policy so far (lfd's option).
+  const ModelStart from_best{&best_, &best_norm_, &collector_.return_stats()};
+  const bool warm = clone_from_best_ && k_ > 0 && has_best_;
+  FreshModel m =
+      build_model(d, set_.bc_init, set_.seed ^ (kCloneSalt * (k_ + 1)), warm ? &from_best : nullptr);
   IrpoIterationRow row;
   const LevelStats data = d.front().summary();
   row.demos = static_cast<double>(data.episodes);

@@ -69,6 +69,7 @@ class IrpoLearner : public ActorCriticLearner {
   const std::vector<IrpoIterationRow>& history() const { return history_; }
   // The policy of this iteration's behavior cloning (the KL reference).
   const rl::ActorCritic& reference() const { return ref_; }
+  const rl::ActorCritic& best() const { return best_; }  // the best policy so far
   const rl::PpoStats& last_stats() const { return last_stats_; }
   // The iteration table as text (what export_policy stores).
   std::string history_text() const;
@@ -109,6 +110,7 @@ class IrpoLearner : public ActorCriticLearner {
   BoostOptions boost_;
   bool boost_off_ = false;       // boost_by=off: D_k = D_{k-1} (the ablation)
   uint32_t boost_episodes_ = 0;  // 0 = as many as D_{k-1} holds
+  bool clone_from_best_ = false;  // clone_from=best: iteration k > 1 fine-tunes the best policy
 
   // State.
   Phase phase_ = Phase::kClone;

@@ -123,6 +123,12 @@ TEST(IrpoTest, ResumeWithAnEmaReferenceIsBitIdentical) {
   expect_resume_at_every_boundary(small_irpo("ema"));
 }
 
+TEST(IrpoTest, ResumeWithCloneFromBestIsBitIdentical) {
+  Config c = small_irpo("fixed");
+  c["clone_from"] = "best";
+  expect_resume_at_every_boundary(c);
+}
+
 TEST(IrpoTest, BudgetIsSplitOverIterationsAndTheWarmupKeepsTheActor) {
   auto env = make_env("builtin:point_reach", Config());
   const Dataset demos = noisy_demos(*env, 6, 0.5f, 3);
@@ -161,6 +167,41 @@ TEST(IrpoTest, BudgetIsSplitOverIterationsAndTheWarmupKeepsTheActor) {
   const PolicySnapshot s = k.export_policy();
   EXPECT_NE(s.metadata.at("irpo_iterations").find("iteration=2 demos=6"), std::string::npos)
       << s.metadata.at("irpo_iterations");
+}
+
+// clone_from=best: iteration 2 clones onto a copy of the best policy (with
+// its observation statistics), so with a vanishing cloning step it starts
+// where iteration 1's best policy is, return for return; the default clones
+// onto a new network.
+TEST(IrpoTest, CloneFromBestStartsIterationTwoAtTheBestPolicy) {
+  auto env = make_env("builtin:point_reach", Config());
+  const Dataset demos = noisy_demos(*env, 6, 0.5f, 3);
+  ProgressReporter none(nullptr, nullptr, "train", 0);
+  for (const std::string from : {"best", "scratch"}) {
+    Config c = small_irpo("fixed");
+    c["clone_from"] = from;
+    c["bc_init_lr"] = "1e-8";
+    IrpoLearner l(c);
+    l.add_demonstrations(demos);
+    l.set_env(env.get());
+    while (l.history().size() < 2 || l.phase() == IrpoLearner::Phase::kClone) {
+      if (l.phase() == IrpoLearner::Phase::kClone && l.history().size() == 1) {
+        const rl::ActorCritic best = l.best();
+        l.iterate(0, none);  // iteration 2's clone
+        const float diff = (l.model().pi().params() - best.pi().params()).cwiseAbs().maxCoeff();
+        const auto& h = l.history();
+        if (from == "best") {
+          EXPECT_LT(diff, 1e-4f);
+          EXPECT_NEAR(h[1].bc_return, h[0].best_return, 1e-3 * std::abs(h[0].best_return) + 1e-3);
+        } else {
+          EXPECT_GT(diff, 1e-2f);
+        }
+        break;
+      }
+      l.iterate(0, none);
+    }
+    ASSERT_EQ(l.history().size(), 2u) << from;
+  }
 }
 
 // The behaviour the method is for: from noisy, slow demonstrations of
