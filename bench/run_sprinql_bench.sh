@@ -6,6 +6,8 @@
 #   STEPS=20000 is every method's gradient-step budget (SPRINQL's reference
 #   reward trains REWARD_STEPS=2000 more); TASKS_N3 / TASKS_N2 / TASKS_ABL and
 #   SEEDS_MAIN / SEEDS_OTHER narrow a run; REPORT_ONLY=1 only rewrites the table; SKIP_BUILD=1 uses BUILD_DIR as it is;
+#   GRADE=snapshots|noise picks how the levels are made (levels_of; noise writes
+#   docs/results/sprinql_noise.md from raw/sprinql_noise/);
 #   RAW, OUT and WORK move the raw results, the table and the scratch (datasets,
 #   checkpoints) elsewhere (a smoke run: STEPS=200 REWARD_STEPS=50 TASKS_N3=hopper
 #   SEEDS_MAIN=0 SEEDS_OTHER=0 PARTS=n3 with RAW, OUT and WORK under /tmp).
@@ -28,24 +30,40 @@ TASKS_N2="${TASKS_N2:-hopper push}"
 TASKS_ABL="${TASKS_ABL:-hopper push}"
 SEEDS_MAIN="${SEEDS_MAIN:-0 1 2 3 4}"
 SEEDS_OTHER="${SEEDS_OTHER:-0 1 2}"
-RAW="${RAW:-$ROOT/docs/results/raw/sprinql}"
-OUT="${OUT:-$ROOT/docs/results/sprinql.md}"
+GRADE="${GRADE:-snapshots}"
+case "$GRADE" in
+  snapshots) RAW="${RAW:-$ROOT/docs/results/raw/sprinql}"; OUT="${OUT:-$ROOT/docs/results/sprinql.md}" ;;
+  noise) RAW="${RAW:-$ROOT/docs/results/raw/sprinql_noise}"
+    OUT="${OUT:-$ROOT/docs/results/sprinql_noise.md}" ;;
+  *) echo "run_sprinql_bench: GRADE is snapshots or noise, not $GRADE" >&2; exit 2 ;;
+esac
 WORK="${WORK:-$BUILD/sprinql_runs}"
 # shellcheck source=bench/table_common.sh
 source "$ROOT/bench/table_common.sh"
 table_setup lfd lfd_cli lfd_mujoco bench_capi_offline_bench
 
-# The quality levels of each task, best first: the committed PPO expert (locomotion)
-# or the scripted controller (goal tasks) with Gaussian action noise, the noise
-# picked so that the levels are clearly graded (docs/results/sprinql.md shows
-# each level's return).
+# The quality levels of each task, best first (docs/results/sprinql.md shows each
+# level's return). GRADE=snapshots (the default): the committed PPO expert and two
+# of its earlier snapshots on locomotion (worse policies, which BC cannot average
+# into the expert), the scripted controller with epsilon-random actions on the goal
+# tasks; GRADE=noise: the expert with Gaussian action noise (the first table, kept
+# in docs/results/sprinql_noise.md: BC averaged that noise away).
 levels_of() {
+  if [ "$GRADE" = noise ]; then
+    case "$1" in
+      hopper | halfcheetah) echo "expert,expert+noise=0.1,expert+noise=0.2" ;;
+      walker2d | ant) echo "expert,expert+noise=0.2,expert+noise=0.3" ;;
+      reach) echo "expert,expert+noise=0.6,expert+noise=1.0" ;;
+      push) echo "expert,expert+noise=0.3,expert+noise=0.6" ;;
+      pick_and_place) echo "expert,expert+noise=0.2,expert+noise=0.4" ;;
+      *) echo "run_sprinql_bench: unknown task $1" >&2; exit 2 ;;
+    esac
+    return
+  fi
   case "$1" in
-    hopper | halfcheetah) echo "expert,expert+noise=0.1,expert+noise=0.2" ;;
-    walker2d | ant) echo "expert,expert+noise=0.2,expert+noise=0.3" ;;
-    reach) echo "expert,expert+noise=0.6,expert+noise=1.0" ;;
-    push) echo "expert,expert+noise=0.3,expert+noise=0.6" ;;
-    pick_and_place) echo "expert,expert+noise=0.2,expert+noise=0.4" ;;
+    hopper | halfcheetah | walker2d | ant) echo "expert,expert@300000,expert@100000" ;;
+    reach) echo "expert,expert+eps=0.7,expert+eps=0.9" ;;
+    push | pick_and_place) echo "expert,expert+eps=0.3,expert+eps=0.6" ;;
     *) echo "run_sprinql_bench: unknown task $1" >&2; exit 2 ;;
   esac
 }
@@ -57,7 +75,7 @@ sizes_of() {
 }
 
 dataset() {  # task n seed -> path (generated once)
-  local task=$1 n=$2 seed=$3 out="$WORK/data/$1_n$2_s$3.lfdd"
+  local task=$1 n=$2 seed=$3 out="$WORK/data/${GRADE}_$1_n$2_s$3.lfdd"
   if [ ! -f "$out" ]; then
     mkdir -p "$WORK/data"
     local lv sz
@@ -134,10 +152,10 @@ run_one() {  # task n method seed
   # shellcheck disable=SC2086
   table_run "$out" "$task n$n $m s$seed" "task=$task n=$n method=$m seed=$seed" $args \
     --demos "$data" --env "mujoco:$task" --episodes 30 --eval-seed 1000000 --label "$m" \
-    --checkpoint "$WORK/ckpt/${task}_n${n}_${m}_s$seed.lfdc" --checkpoint-every 5000
+    --checkpoint "$WORK/ckpt/${GRADE}_${task}_n${n}_${m}_s$seed.lfdc" --checkpoint-every 5000
 }
 export -f run_one table_run dataset method_args common_curve wbc_weights levels_of sizes_of goal_task
-export ROOT RAW WORK LFD RUN STEPS REWARD_STEPS COMMIT CLEAN
+export ROOT RAW WORK LFD RUN STEPS REWARD_STEPS COMMIT CLEAN GRADE
 
 jobs_file="$WORK/jobs.txt"
 : >"$jobs_file"
@@ -177,4 +195,4 @@ if [ "${REPORT_ONLY:-0}" != 1 ]; then
   xargs -P "$JOBS" -L 1 bash -c 'run_one "$@"' _ <"$wbc_file"
 fi
 /usr/bin/python3 "$ROOT/bench/sprinql_report.py" "$RAW" "$OUT" \
-  --steps "$STEPS" --reward-steps "$REWARD_STEPS" --lfd "$LFD" --work "$WORK"
+  --steps "$STEPS" --reward-steps "$REWARD_STEPS" --lfd "$LFD" --work "$WORK" --grade "$GRADE"

@@ -50,6 +50,18 @@ def fmt(ms):
     return "%.1f ± %.1f (%d)" % ms
 
 
+# How each GRADE of bench/run_sprinql_bench.sh makes the levels below the expert.
+GRADES = {
+    "snapshots": "the expert (the committed PPO expert on locomotion, the scripted controller "
+                 "on the goal tasks), then on locomotion two earlier snapshots of the same PPO "
+                 "run (`expert@300000`, `expert@100000`: worse policies, which behavior cloning "
+                 "cannot average back into the expert) and on the goal tasks the controller "
+                 "with epsilon-random actions",
+    "noise": "the expert (the committed PPO snapshot for locomotion, the scripted controller "
+             "for the goal tasks) and the same expert with Gaussian action noise",
+}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("raw")
@@ -58,6 +70,7 @@ def main():
     ap.add_argument("--reward-steps", type=int, required=True)
     ap.add_argument("--lfd", required=True)
     ap.add_argument("--work", required=True)
+    ap.add_argument("--grade", choices=("snapshots", "noise"), default="snapshots")
     a = ap.parse_args()
 
     refs, runs = {}, []
@@ -123,18 +136,19 @@ def main():
     for r in runs:
         walls.setdefault(r["method"], []).append(r["wall_s"])
 
+    raw_rel = os.path.relpath(os.path.abspath(a.raw), os.path.dirname(os.path.dirname(
+        os.path.dirname(os.path.abspath(a.out)))))
     L = ["# SPRINQL and its baselines on ranked demonstrations", "",
          "Written by `bench/sprinql_report.py` from the runs of `bench/run_sprinql_bench.sh` "
-         "(raw results and learning curves in `docs/results/raw/sprinql/`). Runs: %d, on commits %s; "
-         "CPU: %s." % (len(runs), ", ".join(commits) or "—", "; ".join(cpus) or "—"), "",
-         "**Setting.** Each task's demonstrations have quality levels (0 best): the expert (the "
-         "committed PPO snapshot for locomotion, the scripted controller for the goal tasks) "
-         "and the same expert with Gaussian action noise (`bench/run_sprinql_bench.sh` "
-         "`levels_of`), %s transitions per level on locomotion and %s on the goal tasks, as the "
+         "(raw results and learning curves in `%s/`). Runs: %d, on commits %s; "
+         "CPU: %s." % (raw_rel, len(runs), ", ".join(commits) or "—", "; ".join(cpus) or "—"), "",
+         "**Setting.** Each task's demonstrations have quality levels (0 best): %s "
+         "(`bench/run_sprinql_bench.sh` `levels_of`, `GRADE=%s`), "
+         "%s transitions per level on locomotion and %s on the goal tasks, as the "
          "paper (whole episodes, the last one cut); every seed has its own episodes. "
          "Score = 100 (R − R_random) / (R_expert − R_random) of the final policy over 30 "
          "episodes; mean ± standard error over seeds (count in brackets)." % (
-             "1,000 / 10,000 / 25,000", "100 / 5,000 / 10,000"), "",
+             GRADES[a.grade], a.grade, "1,000 / 10,000 / 25,000", "100 / 5,000 / 10,000"), "",
          "**Budget.** Every method trains %d gradient steps (SPRINQL's reference reward %d "
          "more); networks 256,256 as the papers. SPRINQL samples 64 transitions per level and "
          "4 uniform and 4 policy actions for CQL (the paper: 256 and 25), IQ-Learn 192 pooled, "
@@ -159,7 +173,7 @@ def main():
     for t in LOCOMOTION + GOAL:
         if t not in refs:
             continue
-        data = os.path.join(a.work, "data", "%s_n3_s0.lfdd" % t)
+        data = os.path.join(a.work, "data", "%s_%s_n3_s0.lfdd" % (a.grade, t))
         lv = ""
         if os.path.exists(data):
             st = json.loads(subprocess.run([a.lfd, "demos", "stats", data, "--json"],
@@ -179,7 +193,8 @@ def main():
         csvs = sorted(glob.glob(os.path.join(a.raw, t, "n3_*_s*.csv")))
         if not csvs:
             continue
-        svg = os.path.join(os.path.dirname(a.out), "sprinql_%s.svg" % t)
+        svg = os.path.join(os.path.dirname(a.out), "%s_%s.svg" % (
+            os.path.splitext(os.path.basename(a.out))[0], t))
         subprocess.run([a.lfd, "plot"] + csvs + ["-o", svg, "--force", "--x", "steps", "--y",
                                                   "eval_return", "--title",
                                                   "mujoco:%s, N=3: evaluation return" % t],
