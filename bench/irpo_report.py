@@ -108,6 +108,8 @@ def main():
       " | ".join(fmt(stats(values(runs, t, "irpo_noboost"))) for t in tasks) + " |")
     w("| IRPO, 4 iterations | " +
       " | ".join(fmt(stats(values(runs, t, "irpo_k4"))) for t in tasks) + " |")
+    w("| IRPO, `clone_from=best` (lfd's option) | " +
+      " | ".join(fmt(stats(values(runs, t, "irpo_warm"))) for t in tasks) + " |")
     w("| paper: BC / best baseline / IRPO | " + " | ".join(
         ("%.0f / %.0f / %.0f" % (PAPER[t]["bc"], max(PAPER[t][b] for b in BASELINES),
                                  PAPER[t]["irpo"]) if t in PAPER else "—") for t in tasks) + " |")
@@ -126,22 +128,24 @@ def main():
     w("Average improvement of IRPO over the three KL baselines (the paper's metric: "
       "(R_IRPO − mean R_baseline) / |mean R_baseline|):")
     w("")
-    w("| task | IRPO | mean of VPT, TGRL, PROTO | improvement | IRPO ahead of every baseline | "
-      "every RL method ahead of BC |")
-    w("|---|---|---|---|---|---|")
+    w("| task | variant | IRPO | mean of VPT, TGRL, PROTO | improvement | IRPO ahead of every "
+      "baseline | every RL method ahead of BC |")
+    w("|---|---|---|---|---|---|---|")
     for t in tasks:
-        ir = stats(values(runs, t, "irpo"))
-        bs = [stats(values(runs, t, b)) for b in BASELINES]
-        bc = stats(values(runs, t, "bc"))
-        if ir is None or any(b is None for b in bs):
-            w("| %s | — | — | — | — | — |" % t)
-            continue
-        base = statistics.mean(b[0] for b in bs)
-        imp = (ir[0] - base) / abs(base) * 100 if base else float("nan")
-        ahead = all(ir[0] > b[0] for b in bs)
-        over_bc = "—" if bc is None else ("yes" if all(x[0] > bc[0] for x in bs + [ir]) else "no")
-        w("| %s | %.1f | %.1f | %+.1f%% | %s | %s |" % (t, ir[0], base, imp,
-                                                     "yes" if ahead else "no", over_bc))
+        for variant, vname in (("irpo", "IRPO"), ("irpo_warm", "`clone_from=best`")):
+            ir = stats(values(runs, t, variant))
+            bs = [stats(values(runs, t, b)) for b in BASELINES]
+            bc = stats(values(runs, t, "bc"))
+            if ir is None or any(b is None for b in bs):
+                if variant == "irpo":
+                    w("| %s | %s | — | — | — | — | — |" % (t, vname))
+                continue
+            base = statistics.mean(b[0] for b in bs)
+            imp = (ir[0] - base) / abs(base) * 100 if base else float("nan")
+            ahead = all(ir[0] > b[0] for b in bs)
+            over_bc = "—" if bc is None else ("yes" if all(x[0] > bc[0] for x in bs + [ir]) else "no")
+            w("| %s | %s | %.1f | %.1f | %+.1f%% | %s | %s |" % (
+                t, vname, ir[0], base, imp, "yes" if ahead else "no", over_bc))
     w("")
     # Per iteration.
     w("## IRPO per iteration")
