@@ -46,6 +46,8 @@ SoftguideLearner::SoftguideLearner(const Config& cfg) : TrpoLearner(kOwner) {
   d_max_ = r.get_double("tolerance_max", 10.0, 0.0, 1e12);
   recovery_steps_ = static_cast<uint32_t>(r.get_int("recovery_steps", 500, 0, 1 << 24));
   recovery_lr_ = r.get_double("recovery_lr", 1e-3, 1e-8, 1.0);
+  recovery_when_over_ =
+      r.get_choice("recovery_when", "infeasible", {"infeasible", "over"}) == "over";
   penalty_ = r.get_double("penalty_coef", 1.0, 0.0, 1e6);
   penalty_linear_ =
       r.get_choice("penalty_schedule", "fixed", {"fixed", "linear"}) == "linear";
@@ -135,6 +137,15 @@ rl::TrpoStepStats SoftguideLearner::policy_step(const rl::PolicyRef& p,
     g.nu = pofd_coef_;
   } else if (mode_ == Mode::kConstrained) {
     const double c = g.tolerance - g.discrepancy;
+    if (recovery_when_over_ && c < 0) {
+      // recovery_when=over: every iteration that starts over the tolerance
+      // recovers (Adam on D) instead of taking the dual step.
+      g.which = rl::ConstraintCase::kInfeasible;
+      g.recovery_steps = recover(p, disc, g.tolerance);
+      g.discrepancy_after = disc.evaluate(p);
+      guide_ = g;
+      return st;
+    }
     rl::DualSolution sol;
     hooks.direction = rl::constrained_direction(b, c, &sol);
     // Every trial must keep D <= d_k, except when the whole trust region is

@@ -79,6 +79,7 @@ class SoftguideLearner : public TrpoLearner {
   Schedule schedule_ = Schedule::kGeometric;
   uint32_t recovery_steps_ = 500;
   double recovery_lr_ = 1e-3;
+  bool recovery_when_over_ = false;  // recovery_when=over
   double penalty_ = 1.0;
   bool penalty_linear_ = false;
   double pofd_coef_ = 0.1, pofd_lr_ = 3e-4;

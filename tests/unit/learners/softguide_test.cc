@@ -116,6 +116,32 @@ TEST(SoftguideTest, RecoveryReachesFeasibility) {
   EXPECT_LE(n.discrepancy_after, std::max(n.tolerance, n.discrepancy) + 1e-9);
 }
 
+// recovery_when=over: an iteration that starts over the tolerance recovers
+// (Adam on D until D < d) even where the linearized problem is feasible and
+// the default takes the dual step.
+TEST(SoftguideTest, RecoveryWhenOverRecoversWhereTheDefaultTakesTheDualStep) {
+  auto env = make_env(kSparseCar, Config());
+  const Dataset demo = one_demo(*env);
+  for (const std::string when : {"infeasible", "over"}) {
+    SoftguideLearner l(Config{{"steps_per_rollout", "256"}, {"tolerance", "0.5"},
+                              {"tolerance_rate", "0"}, {"recovery_when", when},
+                              {"recovery_steps", "2000"}});
+    l.add_demonstrations(demo);
+    run(l, *env, 256);
+    const SoftguideStats& g = l.last_guidance();
+    EXPECT_GT(g.discrepancy, g.tolerance) << when;
+    if (when == "infeasible") {
+      EXPECT_EQ(g.which, rl::ConstraintCase::kDual);
+      EXPECT_EQ(g.recovery_steps, 0u);
+    } else {
+      EXPECT_EQ(g.which, rl::ConstraintCase::kInfeasible);
+      EXPECT_GT(g.recovery_steps, 0u);
+      EXPECT_LT(g.recovery_steps, 2000u);
+      EXPECT_LT(g.discrepancy_after, g.tolerance);
+    }
+  }
+}
+
 TEST(SoftguideTest, ImitationAndPenaltyModesPullTowardsTheDemonstration) {
   auto env = make_env(kSparseCar, Config());
   const Dataset demo = one_demo(*env);
