@@ -24,7 +24,9 @@ ABLATIONS = [("softguide", "default (L2, d0 = 0.1·D(θ0), ε = 0.01)"),
              ("softguide_d0_0.01", "d0 = 0.01·D(θ0)"), ("softguide_d0_0.5", "d0 = 0.5·D(θ0)"),
              ("softguide_eps_0", "ε = 0 (tolerance never opens)"),
              ("softguide_eps_0.05", "ε = 0.05"),
-             ("softguide_worse", "a worse demonstration")]
+             ("softguide_worse", "a worse demonstration"),
+             ("softguide_over", "`recovery_when=over` (lfd's option)"),
+             ("softguide_over_ls1", "`recovery_when=over`, `log_std_init=-1` (pre-train's)")]
 TASKS = [("car", "MountainCar (sparse)"), ("idp", "DoublePendulum (sparse height)"),
          ("hopper", "Hopper (sparse progress)"), ("halfcheetah", "HalfCheetah (sparse progress)"),
          ("walker2d", "Walker2d (sparse progress)"), ("ant", "Ant (sparse progress)")]
