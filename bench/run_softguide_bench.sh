@@ -90,6 +90,7 @@ method_args() {  # method task seed csv
     softguide_eps_*) echo "--algo softguide --config tolerance_rate=${m#softguide_eps_} $common" ;;
     softguide_worse) echo "--algo softguide $common" ;;
     softguide_over) echo "--algo softguide --config recovery_when=over $common" ;;
+    softguide_over_d01) echo "--algo softguide --config recovery_when=over --config tolerance=0.01 $common" ;;
     softguide_over_ls1) echo "--algo softguide --config recovery_when=over --config log_std_init=-1 $common" ;;
     pretrain) echo "--algo ppo --config bc_init_steps=2000 --config log_std_init=-1 $common" ;;
     ppo) echo "--algo ppo $common" ;;
@@ -140,7 +141,7 @@ for part in $PARTS; do
     ablations)
       for s in $SEEDS_OTHER; do
         for t in $TASKS_ABL; do
-          for m in softguide_mmd softguide_d0_0.01 softguide_d0_0.5 softguide_eps_0 softguide_eps_0.05 softguide_worse softguide_over softguide_over_ls1; do
+          for m in softguide_mmd softguide_d0_0.01 softguide_d0_0.5 softguide_eps_0 softguide_eps_0.05 softguide_worse softguide_over softguide_over_ls1 softguide_over_d01; do
             add "$t" "$m" "$s"
           done
         done

@@ -26,6 +26,7 @@ ABLATIONS = [("softguide", "default (L2, d0 = 0.1·D(θ0), ε = 0.01)"),
              ("softguide_eps_0.05", "ε = 0.05"),
              ("softguide_worse", "a worse demonstration"),
              ("softguide_over", "`recovery_when=over` (lfd's option)"),
+             ("softguide_over_d01", "`recovery_when=over`, d0 = 0.01·D(θ0)"),
              ("softguide_over_ls1", "`recovery_when=over`, `log_std_init=-1` (pre-train's)")]
 TASKS = [("car", "MountainCar (sparse)"), ("idp", "DoublePendulum (sparse height)"),
          ("hopper", "Hopper (sparse progress)"), ("halfcheetah", "HalfCheetah (sparse progress)"),
