@@ -1,5 +1,6 @@
 #include "core/normalizer.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -29,6 +30,36 @@ void RunningNormalizer::update(const float* rows, uint64_t n) {
     const double delta = bmean[i] - mean_[i];
     mean_[i] += delta * nb / nt;
     m2_[i] += bm2[i] + delta * delta * na * nb / nt;
+  }
+  count_ = nt;
+  refresh();
+}
+
+void RunningNormalizer::append_sums(const float* rows, uint64_t n,
+                                    std::vector<double>* out) const {
+  const uint32_t d = dim();
+  const size_t at = out->size();
+  out->resize(at + 1 + 2 * static_cast<size_t>(d), 0.0);
+  double* s = out->data() + at;
+  s[0] = static_cast<double>(n);
+  for (uint64_t r = 0; r < n; ++r)
+    for (uint32_t i = 0; i < d; ++i) {
+      const double dx = rows[r * d + i] - mean_[i];
+      s[1 + i] += dx;
+      s[1 + d + i] += dx * dx;
+    }
+}
+
+void RunningNormalizer::add_sums(const double* s) {
+  const double nb = s[0];
+  if (!(nb > 0.0)) return;
+  const uint32_t d = dim();
+  const double na = count_, nt = na + nb;
+  for (uint32_t i = 0; i < d; ++i) {
+    const double delta = s[1 + i] / nb;  // batch mean - mean
+    const double bm2 = std::max(0.0, s[1 + d + i] - s[1 + i] * delta);
+    mean_[i] += delta * nb / nt;
+    m2_[i] += bm2 + delta * delta * na * nb / nt;
   }
   count_ = nt;
   refresh();

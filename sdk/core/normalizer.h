@@ -17,6 +17,13 @@ class RunningNormalizer {
   double count() const { return count_; }
   // Adds n samples stored row after row (n * dim floats).
   void update(const float* rows, uint64_t n);
+  // Data-parallel updates (core/collective.h): appends to *out the sums of
+  // n rows about the current mean m, [n, sum(x - m)..., sum((x - m)^2)...]
+  // (1 + 2 dim values). Summed over the ranks (whose normalizers are equal)
+  // and given to add_sums, they add the union of every rank's rows: the
+  // batch mean m + S1/N and M2 = S2 - S1^2/N, combined as update() does.
+  void append_sums(const float* rows, uint64_t n, std::vector<double>* out) const;
+  void add_sums(const double* sums);
   // out = normalized(in), dim floats. In-place allowed.
   void apply(const float* in, float* out) const;
   // Freezes the float copies used by apply() (called by update()).

@@ -39,6 +39,39 @@ TEST(RunningNormalizerTest, BatchedUpdatesMatchDirectMeanAndVariance) {
   EXPECT_EQ(n.count(), 100.0);
 }
 
+// Replicas: the sums of two ranks' rows about the shared mean, added,
+// give the statistics of one update with every row.
+TEST(RunningNormalizerTest, SummedShardsMatchOneUpdateOfTheirUnion) {
+  Rng rng(7);
+  std::vector<float> a(3 * 40), b(3 * 25), seed(3 * 10);
+  for (float& v : a) v = static_cast<float>(5.0 + 2.0 * rng.normal());
+  for (float& v : b) v = static_cast<float>(-1.0 + 0.5 * rng.normal());
+  for (float& v : seed) v = static_cast<float>(rng.normal());
+  RunningNormalizer one(3), merged(3);
+  one.update(seed.data(), 10);
+  merged.update(seed.data(), 10);
+  std::vector<float> all = a;
+  all.insert(all.end(), b.begin(), b.end());
+  one.update(all.data(), 65);
+  std::vector<double> sa, sb;
+  merged.append_sums(a.data(), 40, &sa);
+  merged.append_sums(b.data(), 25, &sb);
+  ASSERT_EQ(sa.size(), 7u);
+  for (size_t i = 0; i < sa.size(); ++i) sa[i] += sb[i];
+  merged.add_sums(sa.data());
+  EXPECT_EQ(merged.count(), 75.0);
+  for (uint32_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(merged.mean()[i], one.mean()[i], 1e-12);
+    EXPECT_NEAR(merged.variance(i), one.variance(i), 1e-10 * one.variance(i));
+  }
+  // No rows anywhere: nothing changes.
+  std::vector<double> none;
+  merged.append_sums(nullptr, 0, &none);
+  const auto before = merged.state();
+  merged.add_sums(none.data());
+  EXPECT_EQ(merged.state(), before);
+}
+
 TEST(RunningNormalizerTest, ApplyStandardizesAndClips) {
   RunningNormalizer n(1, /*clip=*/2.0);
   const float rows[] = {-1.0f, 1.0f};
