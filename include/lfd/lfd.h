@@ -1434,6 +1434,63 @@ LFD_API lfd_status lfd_policy_networks_json(const lfd_policy* policy, char* buf,
 LFD_API lfd_status lfd_env_render(lfd_env* env, uint32_t width, uint32_t height,
                                   const char* camera, uint8_t* rgb_out);
 
+/* ---- Scale-out: data-parallel training across processes (docs/scaleout.md) */
+
+/** The collective operations of a data-parallel job, filled by the host
+ *  (liblfd_mpi's lfd_mpi_collective_world fills it from MPI_COMM_WORLD; a
+ *  host with its own communication — a job system, NCCL, Gloo, threads —
+ *  fills it with its own). A learner given one becomes replica `rank` of
+ *  `size`: every rank must make the same calls with the same config, and
+ *  every operation is called by all ranks in the same order. Each callback
+ *  returns LFD_OK or a non-zero status (it may leave its reason with
+ *  lfd_set_error first); a failure makes the lfd call fail with
+ *  LFD_E_CALLBACK naming the operation. Callbacks are called on the thread
+ *  of the training call, never concurrently for one learner. They must
+ *  not block forever when a peer is gone: time out or report the failure
+ *  (MPI: the error handler MPI_ERRORS_RETURN). */
+typedef struct lfd_collective {
+  uint32_t struct_size; /* sizeof(lfd_collective) */
+  uint32_t rank;        /* this replica, 0 .. size - 1; rank 0 is the one that writes */
+  uint32_t size;        /* number of replicas, 1 .. LFD_COLLECTIVE_MAX_SIZE */
+  uint32_t reserved;    /* 0 */
+  void* user;           /* passed last to every callback */
+  /* values[0..n) <- their sum over all ranks, in place; every rank must get
+     the same bits (reduce to one rank, then broadcast, guarantees it) */
+  lfd_status (*allreduce_sum_f32)(float* values, size_t n, void* user);
+  lfd_status (*allreduce_sum_f64)(double* values, size_t n, void* user);
+  /* bytes[0..n) of rank `root` copied to every rank, in place */
+  lfd_status (*broadcast)(void* bytes, size_t n, uint32_t root, void* user);
+  /* returns once every rank has called it */
+  lfd_status (*barrier)(void* user);
+} lfd_collective;
+#define LFD_COLLECTIVE_INIT {sizeof(lfd_collective), 0, 1, 0, NULL, NULL, NULL, NULL, NULL}
+
+/** Largest lfd_collective.size accepted. */
+#define LFD_COLLECTIVE_MAX_SIZE 65536
+
+/** Makes `learner` one replica of a data-parallel job over `collective`
+ *  (copied in; `user` must stay valid while the learner trains). NULL, or
+ *  size 1, is a single process again. Learners that can be replicated:
+ *  "ppo" and "bc" (docs/scaleout.md lists what the replicas share); any
+ *  other refuses size > 1. Call it before training; a started learner (one
+ *  loaded from a checkpoint) accepts only the rank and size it was trained
+ *  with, and its first iteration then checks that every rank holds the same
+ *  parameters. During training every rank broadcasts rank 0's parameters
+ *  first, averages gradients before each optimizer step, merges
+ *  normalizer statistics exactly, and compares a parameter checksum after
+ *  every iteration (a divergence is LFD_E_STATE on every rank). A failure on
+ *  one rank (an env error, a cancel, a pause) reaches the others at the next
+ *  collective: every rank's call fails, the others' with the failing rank's
+ *  status and a message naming it. Steps count over all ranks (ppo's
+ *  total_steps is the job's env steps). Only rank 0 writes the learning
+ *  curve. Errors: LFD_E_INVALID_HANDLE, LFD_E_BUSY, LFD_E_INVALID_ARGUMENT
+ *  (struct_size too small, size 0 or above LFD_COLLECTIVE_MAX_SIZE, rank
+ *  not below size, reserved not 0, a NULL callback with size > 1),
+ *  LFD_E_UNSUPPORTED (a learner that cannot be replicated), LFD_E_STATE (a
+ *  started learner given another rank or size). */
+LFD_API lfd_status lfd_learner_set_collective(lfd_learner* learner,
+                                              const lfd_collective* collective);
+
 #endif /* LFD_EXPERIMENTAL_API */
 
 #ifdef __cplusplus

@@ -43,7 +43,34 @@ LearnerState Learner::save_state() const {
   StateArchive ar = StateArchive::saving(&st);
   // Saving only reads the members describe_state names.
   const_cast<Learner*>(this)->describe_state(ar);
+  if (replica_size_ > 1) {
+    uint32_t rank = replica_rank_, size = replica_size_;
+    ar.pack("replica", rank, size);
+  }
   return st;
+}
+
+void Learner::set_collective(std::shared_ptr<const Collective> c) {
+  if (!c) c = single_process_collective();
+  const uint32_t rank = c->rank(), size = c->size();
+  if (size > 1 && !replicable())
+    fail(LFD_E_UNSUPPORTED,
+         "learner '%s' cannot be one replica of a data-parallel job (size %u); the learners "
+         "that can are ppo and bc (docs/scaleout.md)",
+         algorithm().c_str(), size);
+  if (started_ && (rank != replica_rank_ || size != replica_size_))
+    fail(LFD_E_STATE,
+         "learner '%s' was trained as rank %u of %u and has started; a started learner stays "
+         "the replica it was (resume a checkpoint with the same number of ranks, each rank its "
+         "own checkpoint); this collective is rank %u of %u",
+         algorithm().c_str(), replica_rank_, replica_size_, rank, size);
+  coll_ = std::move(c);
+  replicas_synced_ = false;
+  if (!started_) {
+    replica_rank_ = rank;
+    replica_size_ = size;
+    on_replica_set();
+  }
 }
 
 void Learner::train(uint64_t budget, lfd_progress_fn fn, void* user, double report_interval) {
@@ -58,8 +85,15 @@ void Learner::train(uint64_t budget, lfd_progress_fn fn, void* user, double repo
     const uint64_t spent = steps_done() - start;
     if (spent >= budget && !unpaid_work_pending()) break;
     iterate(budget - spent, progress);
+    // Replicas pause together: any rank's pause is every rank's.
+    bool pause = progress.pause_requested();
+    if (coll_->distributed()) {
+      std::vector<float> any = {pause ? 1.0f : 0.0f};
+      coll_->sum_agreed(any, nullptr, "the pause agreement after an iteration");
+      pause = any[0] > 0.0f;
+    }
     // A pause asked for in the last iteration is no pause: the work is done.
-    if (progress.pause_requested() && !finished()) {
+    if (pause && !finished()) {
       progress.notify(steps_done());
       fail(LFD_E_CANCELLED,
            "training paused at a resume point after %llu steps (%llu in this call); save a "

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/collective.h"
 #include "core/config.h"
 #include "core/progress.h"
 #include "data/checkpoint.h"
@@ -67,6 +68,18 @@ class Learner {
   // current iteration is done, a resume point.
   void train(uint64_t budget, lfd_progress_fn fn, void* user, double report_interval = 0.1);
 
+  // Data parallelism (docs/scaleout.md). True for the learners that can be
+  // one replica of a job; the others refuse a collective of size > 1.
+  virtual bool replicable() const { return false; }
+  // Makes this learner replica c.rank() of c.size() (null: one process).
+  // LFD_E_UNSUPPORTED for size > 1 on a learner that is not replicable;
+  // LFD_E_STATE for a started learner given another rank or size than it
+  // was trained (or checkpointed) as.
+  void set_collective(std::shared_ptr<const Collective> c);
+  const Collective& collective() const { return *coll_; }
+  uint32_t replica_rank() const { return replica_rank_; }
+  uint32_t replica_size() const { return replica_size_; }
+
   const std::vector<Dataset>& demonstrations() const { return demos_; }
   // The config as resolved at creation (every key with its value).
   const Config& resolved_config() const { return resolved_; }
@@ -82,8 +95,20 @@ class Learner {
     ar.nested(prefix, [&](StateArchive& sub) { inner.describe_state(sub); });
   }
 
+  // Called by set_collective on a learner that has not started, after the
+  // replica was set: the learner derives its rank's seeds.
+  virtual void on_replica_set() {}
+
   Config resolved_;
   std::vector<Dataset> demos_;
+  // The job this learner is a replica of: rank and size are part of its
+  // state (entry "replica" when size > 1); coll_ is the communication, set
+  // again after every load.
+  std::shared_ptr<const Collective> coll_ = single_process_collective();
+  uint32_t replica_rank_ = 0, replica_size_ = 1;
+  // False until this object's first iteration checked (or set, for a
+  // fresh job) that every rank holds the same parameters.
+  bool replicas_synced_ = false;
   Env* env_ = nullptr;
   bool started_ = false;
 

@@ -74,6 +74,15 @@ std::unique_ptr<Learner> restore_learner(const LearnerState& state) {
       }
       StateArchive ar = StateArchive::loading(state, state.algorithm);
       try {
+        // First: a replica's learner prepares its rank's shard (bc).
+        if (ar.has("replica")) {
+          uint32_t rank = 0, size = 1;
+          ar.pack("replica", rank, size);
+          if (size < 2 || rank >= size)
+            ar.reject("'replica' is rank %u of %u", rank, size);
+          l->replica_rank_ = rank;
+          l->replica_size_ = size;
+        }
         l->describe_state(ar);
         ar.finish();
       } catch (const Error& e) {

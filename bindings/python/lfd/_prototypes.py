@@ -114,7 +114,8 @@ PROTOTYPES = {
     "lfd_policy_export_onnx_memory": (_S, [c_handle, _vp, _sz, c_size_t_p]),
     "lfd_policy_networks_json": (_S, [c_handle, ctypes.c_char_p, _sz, c_size_t_p]),
     "lfd_env_render": (_S, [c_handle, u32, u32, _cp, c_uint8_p]),
+    "lfd_learner_set_collective": (_S, [c_handle, c_handle]),
 }
 
 # Calls of the header's experimental section (not frozen; see lfd.h).
-EXPERIMENTAL = {"lfd_dataset_set_env_spec", "lfd_dataset_env_spec", "lfd_dataset_add_episode", "lfd_dataset_import", "lfd_dataset_export", "lfd_dataset_boost", "lfd_policy_export_onnx", "lfd_policy_export_onnx_memory", "lfd_policy_networks_json", "lfd_env_render"}
+EXPERIMENTAL = {"lfd_dataset_set_env_spec", "lfd_dataset_env_spec", "lfd_dataset_add_episode", "lfd_dataset_import", "lfd_dataset_export", "lfd_dataset_boost", "lfd_policy_export_onnx", "lfd_policy_export_onnx_memory", "lfd_policy_networks_json", "lfd_env_render", "lfd_learner_set_collective"}
