@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <exception>
 
 #include "core/error.h"
 #include "data/dataset_io.h"
@@ -29,9 +30,30 @@ void ActorCriticLearner::read_shared_config(ConfigReader& r, bool normalize_rewa
   r.finish();
   check_online_settings(set_, owner_);
   resolved_ = r.resolved();
+  rng_salt_ = rng_salt;
   rng_.seed_with(set_.seed ^ rng_salt);
   curve_columns_ = std::move(curve_columns);
   curve_ = CurveRecorder(set_.curve, curve_columns_);
+}
+
+void ActorCriticLearner::on_replica_set() {
+  rng_.seed_with(rank_seed(set_.seed ^ rng_salt_, replica_rank_));
+}
+
+void ActorCriticLearner::summarize_rollout(const rl::RolloutEpisodes& eps, CurveRow* row) {
+  if (!coll_->distributed()) {
+    summarize_episodes(eps, &last_return_, row);
+    return;
+  }
+  double sum = 0;
+  for (double r : eps.returns) sum += r;
+  std::vector<double> v = {sum, static_cast<double>(eps.returns.size()),
+                           static_cast<double>(eps.successes)};
+  coll_->sum(v.data(), v.size(), "episode statistics");
+  if (v[1] == 0) return;
+  last_return_ = v[0] / v[1];
+  row->train_return = last_return_;
+  row->train_success = v[2] / v[1];
 }
 
 void ActorCriticLearner::set_env(Env* env) {
@@ -86,15 +108,39 @@ void ActorCriticLearner::adopt_model(FreshModel&& m) {
 VecEnv& ActorCriticLearner::begin_iteration() {
   if (env_ == nullptr)
     fail(LFD_E_STATE, "%s is online; call lfd_learner_set_env first", owner_);
-  prepare();
-  VecEnv& vec = envs_.bind(env_, set_.num_envs, set_.num_threads, shape_, owner_);
+  VecEnv* vec = nullptr;
+  auto start = [&] {
+    prepare();
+    vec = &envs_.bind(env_, set_.num_envs, set_.num_threads, shape_, owner_);
+  };
+  if (!coll_->distributed()) {
+    start();
+  } else {
+    coll_->agreed("the start of an iteration (preparing the model, binding the env copies)",
+                  start);
+    if (!replicas_synced_) {
+      nn::Vector p;
+      ac_.get_params(&p);
+      if (iteration_ == 0) {
+        coll_->broadcast_from_root(p.data(), static_cast<size_t>(p.size()), "initial parameters");
+        ac_.set_params(p);
+        collector_.set_collective(coll_.get());
+        collector_.broadcast_stats();
+      } else {
+        coll_->check_identical(p.data(), static_cast<size_t>(p.size()),
+                               "the parameters at the first iteration of this process");
+      }
+      replicas_synced_ = true;
+    }
+  }
   started_ = true;
   curve_.resume_clock();
-  return vec;
+  return *vec;
 }
 
 void ActorCriticLearner::collect_rollout(VecEnv& vec, rl::RolloutEpisodes* eps,
                                          ProgressReporter& progress) {
+  collector_.set_collective(coll_.get());
   collector_.collect(vec, ac_, iteration_, rng_, &buf_, eps,
                      [&](uint64_t done) { progress.report(steps_ + done); });
   buf_.compute_advantages(set_.gamma, set_.lambda);
@@ -102,13 +148,21 @@ void ActorCriticLearner::collect_rollout(VecEnv& vec, rl::RolloutEpisodes* eps,
 
 TrainReport ActorCriticLearner::end_iteration(const CurveRow& row, double loss,
                                               ProgressReporter& progress) {
+  std::exception_ptr err;
   try {
-    curve_.record(env_, row, [this] { return export_policy(); });
+    if (coll_->rank() == 0) curve_.record(env_, row, [this] { return export_policy(); });
   } catch (...) {
-    curve_.pause_clock();
-    throw;
+    err = std::current_exception();
   }
   curve_.pause_clock();
+  if (coll_->distributed()) {
+    nn::Vector p;
+    ac_.get_params(&p);
+    coll_->check_identical(p.data(), static_cast<size_t>(p.size()),
+                           "the parameters after an iteration", err);
+  } else if (err) {
+    std::rethrow_exception(err);
+  }
   TrainReport report;
   report.iteration = iteration_;
   report.steps = row.steps;

@@ -68,6 +68,11 @@ class ActorCriticLearner : public Learner {
   void read_shared_config(ConfigReader& r, bool normalize_reward_default, uint64_t rng_salt,
                           std::vector<std::string> curve_columns,
                           const BcInitOptions* bc_defaults = nullptr);
+  // A fresh replica's own action-sampling and minibatch streams.
+  void on_replica_set() override;
+  // The episodes of this iteration's rollout over every rank (one process:
+  // summarize_episodes).
+  void summarize_rollout(const rl::RolloutEpisodes& eps, CurveRow* row);
   // Builds once what the learner needs from env_ (before binding envs).
   virtual void prepare() = 0;
   // The first time: shape_, ac_ and collector_ from env_, then, with
@@ -95,13 +100,17 @@ class ActorCriticLearner : public Learner {
   void adopt_model(FreshModel&& m);
   // The start of every iteration: LFD_E_STATE without an env, prepare(), the
   // env copies bound, the curve's clock running. Returns the vector env.
+  // A replica agrees with the others on that start, then, in its first
+  // iteration, takes rank 0's parameters and statistics (a fresh job) or
+  // checks that every rank holds the same parameters (a resumed one).
   VecEnv& begin_iteration();
   // The iteration's rollout into buf_ (its episodes into *eps) and its
   // advantages, reporting progress (and honouring a cancel) about every
   // 100 ms within the rollout: a rollout on a slow env takes many seconds.
   void collect_rollout(VecEnv& vec, rl::RolloutEpisodes* eps, ProgressReporter& progress);
-  // The end: the curve row recorded (its clock paused afterwards, also when
-  // recording throws), progress reported; returns the report.
+  // The end: the curve row recorded (rank 0 only; its clock paused
+  // afterwards, also when recording throws), a replica's parameter checksum
+  // compared, progress reported; returns the report.
   TrainReport end_iteration(const CurveRow& row, double loss, ProgressReporter& progress);
 
   // The shared state in lfd 1.1's layout: "prepared", the initialization
@@ -117,6 +126,7 @@ class ActorCriticLearner : public Learner {
 
   const char* owner_;
   OnlineSettings set_;
+  uint64_t rng_salt_ = 0;
   std::vector<std::string> curve_columns_;
 
   bool prepared_ = false;

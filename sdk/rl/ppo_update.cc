@@ -261,12 +261,23 @@ PpoStats PpoUpdater::update(ActorCritic& ac, const RolloutBuffer& buf, float lr,
       double akl = 0;
       minibatch(ac, buf, perm_.data() + b, n, kl, &s, &akl);
       ++s.minibatches;
+      const bool dist = coll_ != nullptr && coll_->distributed();
+      if (dist) {
+        ac.get_grads(log_std_grad_, &grads_);
+        const size_t p = static_cast<size_t>(grads_.size());
+        reduce_.assign(grads_.data(), grads_.data() + p);
+        reduce_.push_back(static_cast<float>(akl));
+        coll_->sum(reduce_.data(), reduce_.size(), "ppo gradients");
+        const float inv = 1.0f / static_cast<float>(coll_->size());
+        for (size_t i = 0; i < p; ++i) grads_[static_cast<Eigen::Index>(i)] = reduce_[i] * inv;
+        akl = static_cast<double>(reduce_[p] * inv);
+      }
       if (opt_.target_kl > 0.0f && akl > 1.5 * opt_.target_kl) {
         s.early_stop = true;
         break;
       }
       ac.get_params(&params_);
-      ac.get_grads(log_std_grad_, &grads_);
+      if (!dist) ac.get_grads(log_std_grad_, &grads_);
       adam_.step(params_, grads_);
       ac.set_params(params_);
     }

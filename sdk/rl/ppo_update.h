@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/collective.h"
 #include "core/rng.h"
 #include "nn/adam.h"
 #include "rl/actor_critic.h"
@@ -113,6 +114,12 @@ class PpoUpdater {
   double loss(ActorCritic& ac, const RolloutBuffer& buf, const uint32_t* idx, size_t n,
               const KlPenalty& kl, nn::Vector* grad, PpoStats* stats);
 
+  // Data parallelism (core/collective.h; null = one process, not owned):
+  // every minibatch's gradient and approximate KL are averaged over the
+  // ranks before the early-stop test and the step, so every rank takes the
+  // same step and stops at the same minibatch.
+  void set_collective(const Collective* c) { coll_ = c; }
+
   const PpoOptions& options() const { return opt_; }
   nn::Adam& adam() { return adam_; }
   const nn::Adam& adam() const { return adam_; }
@@ -128,6 +135,8 @@ class PpoUpdater {
 
   PpoOptions opt_;
   nn::Adam adam_;
+  const Collective* coll_ = nullptr;
+  std::vector<float> reduce_;
   // Scratch.
   nn::Vector params_, grads_, log_std_grad_;
   nn::Matrix x_, a_, ref_out_, gout_, gv_;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <string>
 
 #include "core/error.h"
 #include "rl/gae.h"
@@ -66,20 +68,33 @@ void Collector::collect(VecEnv& vec, const ActorCritic& ac, uint64_t k, Rng& rng
   ret_f_.resize(n);
   flags_.resize(n);
 
-  vec.reset(rollout_seed(opt_.seed, k), raw_obs_.data());
-  if (has_state_ && state_dim_ > 0) {
-    for (uint32_t i = 0; i < n; ++i) {
-      Env& e = vec.env(i);
-      e.set_state(env_state_.data() + static_cast<size_t>(i) * state_dim_,
-                  raw_obs_.data() + static_cast<size_t>(i) * od);
-      // The horizon counts from where the episode was, not from set_state.
-      e.continue_episode_at(static_cast<uint32_t>(episode_length_[i]));
+  // Replicas (core/collective.h): each rank its own env seeds, the
+  // statistics merged every step, and every step's outcome agreed on, so a
+  // rank whose env fails stops the others at the same step.
+  const bool dist = coll_ != nullptr && coll_->distributed();
+  const std::string stage =
+      dist ? strformat("rollout %llu", static_cast<unsigned long long>(k)) : std::string();
+  auto start = [&] {
+    vec.reset(rollout_seed(dist ? rank_seed(opt_.seed, coll_->rank()) : opt_.seed, k),
+              raw_obs_.data());
+    if (has_state_ && state_dim_ > 0) {
+      for (uint32_t i = 0; i < n; ++i) {
+        Env& e = vec.env(i);
+        e.set_state(env_state_.data() + static_cast<size_t>(i) * state_dim_,
+                    raw_obs_.data() + static_cast<size_t>(i) * od);
+        // The horizon counts from where the episode was, not from set_state.
+        e.continue_episode_at(static_cast<uint32_t>(episode_length_[i]));
+      }
+    } else {
+      std::fill(running_return_.begin(), running_return_.end(), 0.0);
+      std::fill(episode_return_.begin(), episode_return_.end(), 0.0);
+      std::fill(episode_length_.begin(), episode_length_.end(), 0);
     }
-  } else {
-    std::fill(running_return_.begin(), running_return_.end(), 0.0);
-    std::fill(episode_return_.begin(), episode_return_.end(), 0.0);
-    std::fill(episode_length_.begin(), episode_length_.end(), 0);
-  }
+  };
+  if (dist)
+    coll_->agreed((stage + " (its reset)").c_str(), start);
+  else
+    start();
 
   auto normalized = [&](const std::vector<float>& raw, nn::Matrix* x) {
     *x = Eigen::Map<const nn::Matrix>(raw.data(), od, n);
@@ -89,44 +104,67 @@ void Collector::collect(VecEnv& vec, const ActorCritic& ac, uint64_t k, Rng& rng
 
   for (uint32_t t = 0; t < t_max; ++t) {
     const Eigen::Index c0 = static_cast<Eigen::Index>(t) * n;
-    if (opt_.normalize_obs) obs_stats_.update(raw_obs_.data(), n);
-    normalized(raw_obs_, &x_);
-    buf->obs.middleCols(c0, n) = x_;
-    ac.sample(x_, rng, &a_, &lp_, &v_);
-    buf->act.middleCols(c0, n) = a_;
-    vec.step(a_.data(), next_obs_.data(), rew_.data(), flags_.data(), final_obs_.data());
-    if (on_step) on_step(static_cast<uint64_t>(t + 1) * n);
-
-    // Values of the final observations of truncated episodes, in one batch.
-    std::vector<uint32_t> cut;
-    for (uint32_t i = 0; i < n; ++i)
-      if ((flags_[i] & LFD_END_TRUNCATED) && !(flags_[i] & LFD_END_SIM_FAILURE)) cut.push_back(i);
-    if (!cut.empty()) {
-      fx_.resize(od, static_cast<Eigen::Index>(cut.size()));
-      for (size_t j = 0; j < cut.size(); ++j) {
-        const float* src = final_obs_.data() + static_cast<size_t>(cut[j]) * od;
-        float* dst = fx_.col(static_cast<Eigen::Index>(j)).data();
-        if (opt_.normalize_obs)
-          obs_stats_.apply(src, dst);
-        else
-          std::copy(src, src + od, dst);
+    if (opt_.normalize_obs) {
+      if (dist) {
+        sums_.clear();
+        obs_stats_.append_sums(raw_obs_.data(), n, &sums_);
+        coll_->sum(sums_.data(), sums_.size(), "observation statistics");
+        obs_stats_.add_sums(sums_.data());
+      } else {
+        obs_stats_.update(raw_obs_.data(), n);
       }
-      ac.value(fx_, &fv_);
     }
-    size_t j = 0;
-    for (uint32_t i = 0; i < n; ++i) {
-      const size_t e = static_cast<size_t>(c0) + i;
-      buf->value[e] = v_[i];
-      buf->log_prob[e] = lp_[i];
-      buf->end_flags[e] = flags_[i];
-      // A simulator failure's final observation is not a real state: bootstrap
-      // from the value of the state the failing step started from.
-      if (flags_[i] & LFD_END_SIM_FAILURE) buf->final_value[e] = v_[i];
-      if (j < cut.size() && cut[j] == i) buf->final_value[e] = fv_[static_cast<Eigen::Index>(j++)];
-      running_return_[i] = running_return_[i] * opt_.gamma + rew_[i];
-      ret_f_[i] = static_cast<float>(running_return_[i]);
+    std::exception_ptr err;
+    try {
+      normalized(raw_obs_, &x_);
+      buf->obs.middleCols(c0, n) = x_;
+      ac.sample(x_, rng, &a_, &lp_, &v_);
+      buf->act.middleCols(c0, n) = a_;
+      vec.step(a_.data(), next_obs_.data(), rew_.data(), flags_.data(), final_obs_.data());
+      if (on_step) on_step(static_cast<uint64_t>(t + 1) * n);
+
+      // Values of the final observations of truncated episodes, in one batch.
+      std::vector<uint32_t> cut;
+      for (uint32_t i = 0; i < n; ++i)
+        if ((flags_[i] & LFD_END_TRUNCATED) && !(flags_[i] & LFD_END_SIM_FAILURE)) cut.push_back(i);
+      if (!cut.empty()) {
+        fx_.resize(od, static_cast<Eigen::Index>(cut.size()));
+        for (size_t j = 0; j < cut.size(); ++j) {
+          const float* src = final_obs_.data() + static_cast<size_t>(cut[j]) * od;
+          float* dst = fx_.col(static_cast<Eigen::Index>(j)).data();
+          if (opt_.normalize_obs)
+            obs_stats_.apply(src, dst);
+          else
+            std::copy(src, src + od, dst);
+        }
+        ac.value(fx_, &fv_);
+      }
+      size_t j = 0;
+      for (uint32_t i = 0; i < n; ++i) {
+        const size_t e = static_cast<size_t>(c0) + i;
+        buf->value[e] = v_[i];
+        buf->log_prob[e] = lp_[i];
+        buf->end_flags[e] = flags_[i];
+        // A simulator failure's final observation is not a real state: bootstrap
+        // from the value of the state the failing step started from.
+        if (flags_[i] & LFD_END_SIM_FAILURE) buf->final_value[e] = v_[i];
+        if (j < cut.size() && cut[j] == i)
+          buf->final_value[e] = fv_[static_cast<Eigen::Index>(j++)];
+        running_return_[i] = running_return_[i] * opt_.gamma + rew_[i];
+        ret_f_[i] = static_cast<float>(running_return_[i]);
+      }
+    } catch (...) {
+      if (!dist) throw;
+      err = std::current_exception();
     }
-    if (opt_.normalize_reward) ret_stats_.update(ret_f_.data(), n);
+    if (dist) {
+      sums_.clear();
+      if (opt_.normalize_reward) ret_stats_.append_sums(ret_f_.data(), err ? 0 : n, &sums_);
+      coll_->sum_agreed(sums_, err, stage.c_str());
+      if (opt_.normalize_reward) ret_stats_.add_sums(sums_.data());
+    } else if (opt_.normalize_reward) {
+      ret_stats_.update(ret_f_.data(), n);
+    }
     const double scale = 1.0 / std::sqrt(ret_stats_.variance(0) + ret_stats_.eps());
     const double rc = opt_.reward_clip;
     for (uint32_t i = 0; i < n; ++i) {
@@ -162,6 +200,15 @@ void Collector::seed_obs_stats(const nn::Matrix& obs) {
     fail(LFD_E_DIMENSION, "seed_obs_stats: observations have %lld values, the collector %u",
          static_cast<long long>(obs.rows()), obs_stats_.dim());
   obs_stats_.update(obs.data(), static_cast<uint64_t>(obs.cols()));  // columns are its rows
+}
+
+void Collector::broadcast_stats() {
+  if (coll_ == nullptr || !coll_->distributed()) return;
+  std::vector<double> o = obs_stats_.state(), r = ret_stats_.state();
+  coll_->broadcast_from_root(o, "observation statistics");
+  coll_->broadcast_from_root(r, "return statistics");
+  obs_stats_.set_state(o);
+  ret_stats_.set_state(r);
 }
 
 void Collector::describe(StateArchive& ar) {

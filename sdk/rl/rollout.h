@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "core/collective.h"
 #include "core/rng.h"
 #include "data/state_archive.h"
 #include "env/vec_env.h"
@@ -84,6 +85,14 @@ class Collector {
                RolloutEpisodes* episodes,
                const std::function<void(uint64_t)>& on_step = nullptr);
 
+  // Makes the collector one replica's (core/collective.h; null = one
+  // process, not owned): env seeds of its rank (rank_seed), observation and
+  // return statistics merged over the ranks at every step, and every step's
+  // outcome agreed on (a rank that fails makes every rank's collect throw).
+  void set_collective(const Collective* c) { coll_ = c; }
+  // The statistics of rank 0 on every rank.
+  void broadcast_stats();
+
   const RunningNormalizer& obs_stats() const { return obs_stats_; }
   // Adds raw observations (obs_dim x N) to the observation statistics, as if
   // the policy had seen them (BC initialization seeds them with the
@@ -107,7 +116,9 @@ class Collector {
   std::vector<uint64_t> episode_length_;
   std::vector<double> env_state_;       // num_envs * state_dim, valid when has_state_
   bool has_state_ = false;
+  const Collective* coll_ = nullptr;
   // Scratch.
+  std::vector<double> sums_;
   std::vector<float> raw_obs_, next_obs_, final_obs_, rew_, ret_f_;
   std::vector<uint32_t> flags_;
   nn::Matrix x_, a_, fx_;

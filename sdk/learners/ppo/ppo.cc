@@ -60,7 +60,22 @@ TrainReport PpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress
     collect_rollout(vec, &eps, progress);
     const double frac = static_cast<double>(steps_) / static_cast<double>(set_.total_steps);
     lr = lr_linear_ ? static_cast<float>(lr_ * std::max(0.0, 1.0 - frac)) : lr_;
+    updater_.set_collective(coll_.get());
     last_stats_ = updater_.update(ac_, buf_, lr, rng_);
+    if (coll_->distributed()) {
+      // The losses reported: the mean over the ranks.
+      rl::PpoStats& st = last_stats_;
+      std::vector<double> v = {st.policy_loss, st.value_loss, st.entropy,
+                               st.approx_kl,   st.clip_fraction, st.kl_ref};
+      coll_->sum(v.data(), v.size(), "ppo statistics");
+      const double inv = 1.0 / coll_->size();
+      st.policy_loss = v[0] * inv;
+      st.value_loss = v[1] * inv;
+      st.entropy = v[2] * inv;
+      st.approx_kl = v[3] * inv;
+      st.clip_fraction = v[4] * inv;
+      st.kl_ref = v[5] * inv;
+    }
   } catch (...) {
     collector_ = col_before;
     rng_ = rng_before;
@@ -69,11 +84,11 @@ TrainReport PpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress
     curve_.pause_clock();
     throw;
   }
-  steps_ += buf_.size();
+  steps_ += buf_.size() * coll_->size();  // the job's env steps
   ++iteration_;
   CurveRow row;
   row.steps = steps_;
-  summarize_episodes(eps, &last_return_, &row);
+  summarize_rollout(eps, &row);
   row.values = {last_stats_.policy_loss, last_stats_.value_loss, last_stats_.entropy,
                 last_stats_.approx_kl,   last_stats_.clip_fraction, last_stats_.kl_ref, lr};
   const double loss = last_stats_.policy_loss + ppo_.vf_coef * last_stats_.value_loss;

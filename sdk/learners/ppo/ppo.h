@@ -32,6 +32,7 @@ class PpoLearner : public ActorCriticLearner {
   explicit PpoLearner(const Config& cfg);
 
   std::string algorithm() const override { return "ppo"; }
+  bool replicable() const override { return true; }
   TrainReport iterate(uint64_t budget_left, ProgressReporter& progress) override;
 
   const rl::PpoStats& last_stats() const { return last_stats_; }
