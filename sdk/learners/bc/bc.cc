@@ -144,15 +144,29 @@ void BcLearner::prepare() {
   std::vector<uint32_t> train_idx;
   val_idx_.clear();
   for (uint32_t i : pool) (is_val[i] ? val_idx_ : train_idx).push_back(i);
+  // A replica samples its own shard: every size-th training transition from
+  // its rank on, shards of equal length (the shorter ones wrap around once),
+  // so every rank takes the same number of steps per epoch.
+  const uint32_t ranks = replica_size_;
+  std::vector<uint32_t> all_train;  // a replica's whole training set, for the normalizer
+  if (ranks > 1 && !train_idx.empty()) {
+    const size_t len = (train_idx.size() + ranks - 1) / ranks;
+    std::vector<uint32_t> shard(len);
+    for (size_t j = 0; j < len; ++j)
+      shard[j] = train_idx[(replica_rank_ + j * ranks) % train_idx.size()];
+    all_train = std::move(train_idx);
+    train_idx = std::move(shard);
+  }
 
   // Observation normalizer from the training observations; applied once here.
   norm_ = RunningNormalizer(obs_dim_);
   if (normalize_obs_) {
-    std::vector<float> rows(static_cast<size_t>(train_idx.size()) * obs_dim_);
-    for (size_t j = 0; j < train_idx.size(); ++j)
-      std::copy(data_.obs.col(train_idx[j]).data(), data_.obs.col(train_idx[j]).data() + obs_dim_,
+    const std::vector<uint32_t>& all = ranks > 1 ? all_train : train_idx;
+    std::vector<float> rows(static_cast<size_t>(all.size()) * obs_dim_);
+    for (size_t j = 0; j < all.size(); ++j)
+      std::copy(data_.obs.col(all[j]).data(), data_.obs.col(all[j]).data() + obs_dim_,
                 rows.data() + j * obs_dim_);
-    norm_.update(rows.data(), train_idx.size());
+    norm_.update(rows.data(), all.size());
     for (Eigen::Index c = 0; c < data_.obs.cols(); ++c)
       norm_.apply(data_.obs.col(c).data(), data_.obs.col(c).data());
   }
@@ -192,6 +206,8 @@ void BcLearner::prepare() {
     log_std_grad_ = nn::Vector::Zero(a);
     adam_log_std_ = nn::Adam(a, adam_opt_);
   }
+  // A replica's own minibatch order (the parameters come from rank 0).
+  if (replica_rank_ > 0) rng_.seed_with(rank_seed(seed_ ^ 0x9E3779B97F4A7C15ull, replica_rank_));
   sampler_ = EpochSampler(train_idx);
   sampler_.shuffle(rng_);
   prepared_ = true;
@@ -293,8 +309,74 @@ void BcLearner::end_epoch(TrainReport& report) {
   sampler_.shuffle(rng_);
 }
 
+void BcLearner::sync_replicas() {
+  if (replicas_synced_) return;
+  const auto data_ok = [&] {
+    coll_->check_identical(data_.obs.data(), static_cast<size_t>(data_.obs.size()),
+                           "the demonstrations' observations (every rank needs the same "
+                           "demonstrations; each samples its own shard)");
+    coll_->check_identical(data_.act.data(), static_cast<size_t>(data_.act.size()),
+                           "the demonstrations' actions");
+  };
+  data_ok();
+  if (steps_ == 0) {
+    coll_->broadcast_from_root(pi_.params().data(), pi_.num_params(), "initial bc parameters");
+    if (log_std_.size())
+      coll_->broadcast_from_root(log_std_.data(), static_cast<size_t>(log_std_.size()),
+                                 "initial bc log-std");
+  } else {
+    coll_->check_identical(pi_.params().data(), pi_.num_params(),
+                           "the bc parameters at the first iteration of this process");
+  }
+  replicas_synced_ = true;
+}
+
+double BcLearner::step_loss(const uint32_t* idx, size_t n, std::exception_ptr pending) {
+  if (!coll_->distributed()) return batch_loss(idx, n, true);
+  std::exception_ptr err = pending;
+  double loss = NAN;
+  if (!err) {
+    try {
+      loss = batch_loss(idx, n, true);
+    } catch (...) {
+      err = std::current_exception();
+    }
+  }
+  const size_t np = pi_.num_params(), nl = static_cast<size_t>(log_std_.size());
+  reduce_.resize(np + nl + 1);
+  std::copy(pi_.grads().data(), pi_.grads().data() + np, reduce_.begin());
+  if (nl) std::copy(log_std_grad_.data(), log_std_grad_.data() + nl, reduce_.begin() + np);
+  reduce_[np + nl] = static_cast<float>(loss);
+  coll_->sum_agreed(reduce_, err, "a bc gradient step");
+  const float inv = 1.0f / static_cast<float>(coll_->size());
+  for (size_t i = 0; i < np; ++i) pi_.grads()[static_cast<Eigen::Index>(i)] = reduce_[i] * inv;
+  for (size_t i = 0; i < nl; ++i)
+    log_std_grad_[static_cast<Eigen::Index>(i)] = reduce_[np + i] * inv;
+  return static_cast<double>(reduce_[np + nl] * inv);
+}
+
+void BcLearner::finish_iteration(double train_loss, double validation_loss, bool record) {
+  std::exception_ptr err;
+  try {
+    if (record && coll_->rank() == 0) record_curve(train_loss, validation_loss);
+  } catch (...) {
+    err = std::current_exception();
+  }
+  if (coll_->distributed())
+    coll_->check_identical(pi_.params().data(), pi_.num_params(),
+                           "the bc parameters after an iteration", err);
+  else if (err)
+    std::rethrow_exception(err);
+}
+
 TrainReport BcLearner::iterate(uint64_t budget_left, ProgressReporter& progress) {
-  prepare();
+  if (coll_->distributed()) {
+    coll_->agreed("the start of a bc iteration (preparing the data and networks)",
+                  [&] { prepare(); });
+    sync_replicas();
+  } else {
+    prepare();
+  }
   started_ = true;
   progress.set_names("loss", "best validation loss");
   TrainReport report;
@@ -302,11 +384,12 @@ TrainReport BcLearner::iterate(uint64_t budget_left, ProgressReporter& progress)
   const CurveClock clock(curve_);
   const nn::Vector start_params = pi_.params();
   const uint64_t start_steps = steps_;
+  std::exception_ptr pending;  // a replica's cancel, agreed on at the next step
   while (!sampler_.epoch_done() && steps_ < max_steps_ &&
          (budget_left == 0 || steps_ - start_steps < budget_left)) {
     const uint32_t* idx;
     const size_t n = sampler_.next(batch_size_, &idx);
-    const double loss = batch_loss(idx, n, true);
+    const double loss = step_loss(idx, n, pending);
     if (!std::isfinite(loss)) {
       pi_.params() = start_params;
       adam_ = nn::Adam(pi_.num_params(), adam_opt_);
@@ -324,14 +407,26 @@ TrainReport BcLearner::iterate(uint64_t budget_left, ProgressReporter& progress)
     ++steps_;
     epoch_loss_sum_ += loss;
     ++epoch_batches_;
-    progress.report(steps_, loss, best_val_);
+    if (!coll_->distributed()) {
+      progress.report(steps_, loss, best_val_);
+    } else {
+      // A cancel on one rank stops every rank at the next step's agreement.
+      try {
+        progress.report(steps_, loss, best_val_);
+      } catch (...) {
+        pending = std::current_exception();
+      }
+    }
   }
+  if (coll_->distributed()) coll_->agree(pending, "the end of a bc iteration");
   if (sampler_.epoch_done()) {
     end_epoch(report);
-    record_curve(last_train_loss_, report.validation_loss);
+    finish_iteration(last_train_loss_, report.validation_loss, true);
   } else if (finished() && epoch_batches_ > 0) {
     // The budget ended mid-epoch: the partial epoch's mean, no validation.
-    record_curve(epoch_loss_sum_ / static_cast<double>(epoch_batches_), NAN);
+    finish_iteration(epoch_loss_sum_ / static_cast<double>(epoch_batches_), NAN, true);
+  } else {
+    finish_iteration(NAN, NAN, false);
   }
   report.finished = finished();
   report.iteration = iteration_;

@@ -5,6 +5,7 @@
 #ifndef LFD_SDK_LEARNERS_BC_BC_H_
 #define LFD_SDK_LEARNERS_BC_BC_H_
 
+#include <exception>
 #include <map>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@ class BcLearner : public Learner {
   explicit BcLearner(const Config& cfg);
 
   std::string algorithm() const override { return "bc"; }
+  bool replicable() const override { return true; }
   TrainReport iterate(uint64_t budget_left, ProgressReporter& progress) override;
   uint64_t steps_done() const override { return steps_; }
   bool finished() const override;
@@ -44,6 +46,15 @@ class BcLearner : public Learner {
 
  private:
   void prepare();  // builds data, split, normalizer, networks (once)
+  // A replica's first iteration in this process: rank 0's parameters (fresh)
+  // or a check that every rank holds the same ones (resumed), and a check
+  // that every rank holds the same demonstrations.
+  void sync_replicas();
+  // One gradient step's loss and gradients on idx; a replica's averaged
+  // over the ranks, with every rank's outcome (and `pending`) agreed on.
+  double step_loss(const uint32_t* idx, size_t n, std::exception_ptr pending);
+  // Records the curve row (rank 0), then a replica's parameter checksum.
+  void finish_iteration(double train_loss, double validation_loss, bool record);
   // Loss (and gradients into pi_ and log_std_grad_ when train) on columns idx.
   double batch_loss(const uint32_t* idx, size_t n, bool train);
   double validation_loss();
@@ -97,6 +108,7 @@ class BcLearner : public Learner {
   // Scratch.
   nn::Matrix xb_, ab_, target_, grad_, grad_tmp_;
   nn::Vector wb_;
+  std::vector<float> reduce_;
   std::vector<int32_t> labels_;
 };
 
