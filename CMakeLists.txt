@@ -163,7 +163,8 @@ set_target_properties(lfd_cli PROPERTIES OUTPUT_NAME lfd
   BUILD_RPATH "${CMAKE_BINARY_DIR}/lib" INSTALL_RPATH "$ORIGIN/../lib")
 # zlib: the deflate stream and CRC-32 of the PNG frames `lfd eval --frames` writes.
 find_package(ZLIB REQUIRED)
-target_link_libraries(lfd_cli PRIVATE lfd ZLIB::ZLIB)
+# dl: `lfd train --mpi` dlopens liblfd_mpi.so.1, so the CLI runs where it is absent.
+target_link_libraries(lfd_cli PRIVATE lfd ZLIB::ZLIB ${CMAKE_DL_LIBS})
 target_compile_options(lfd_cli PRIVATE ${LFD_WARNINGS})
 # Committed expert snapshots (experts/): the CLI looks in ../share/lfd/experts
 # beside its own executable, in an install and in the build tree alike (here
@@ -176,6 +177,12 @@ if(LFD_BUILD_ADAPTERS AND EXISTS ${CMAKE_SOURCE_DIR}/adapters/CMakeLists.txt)
 endif()
 # Dataset formats (liblfd_interop): also in the fuzz build, which fuzzes them.
 add_subdirectory(interop)
+# Scale-out over MPI (liblfd_mpi, docs/scaleout.md): only when an MPI is found.
+option(LFD_BUILD_MPI "Build liblfd_mpi when an MPI is found" ON)
+set(LFD_MPI_FOUND OFF)
+if(LFD_BUILD_MPI)
+  add_subdirectory(mpi)
+endif()
 add_subdirectory(samples)
 if(LFD_BUILD_TESTS)
   enable_testing()

@@ -35,6 +35,8 @@ packages=(
   # rendering (lfd_env_render): MuJoCo's renderer on an EGL context with no display -- the
   # EGL headers (build), glvnd's libEGL, Mesa's EGL and its software driver (llvmpipe)
   libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri
+  # scale-out (liblfd_mpi, `lfd train --mpi`, the mpirun tests): Open MPI
+  libopenmpi-dev openmpi-bin
   # videos (lfd eval --video pipes frames to ffmpeg; the tests check them with ffprobe)
   ffmpeg
   # tests and benchmarks harness

@@ -112,6 +112,13 @@ if(NOT LFD_SANITIZE)
   set_tests_properties(install.relocated_package PROPERTIES RESOURCE_LOCK lfd_install)
 endif()
 
+# Scale-out under mpirun (tests/mpi). Not in sanitized builds: Open MPI's
+# own allocations would be reported as leaks; the same protocol runs there
+# through lfd_capi_tests' thread collective (capi/collective_test.cc).
+if(NOT LFD_SANITIZE)
+  add_subdirectory(mpi)
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/abi/CMakeLists.txt)
   add_subdirectory(abi)
 endif()

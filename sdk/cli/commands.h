@@ -51,6 +51,7 @@ struct TrainOptions {
   uint64_t checkpoint_every = 0;  // units between checkpoint saves (0 = only at the end)
   std::string resume;
   bool force = false;
+  bool mpi = false;  // one rank of a job under mpirun (liblfd_mpi, docs/scaleout.md)
 };
 int run_train(const TrainOptions& options);
 

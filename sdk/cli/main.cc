@@ -345,6 +345,9 @@ int run(int argc, char** argv) {
   train->add_option("--resume", tr.resume, "continue from a checkpoint (.lfdc)")
       ->check(CLI::ExistingFile);
   train->add_flag("--force", tr.force, "overwrite existing output files");
+  train->add_flag("--mpi", tr.mpi,
+                  "one rank of a data-parallel job: run under mpirun -np N (needs liblfd_mpi; "
+                  "rank 0 prints and saves the policy, rank r > 0 checkpoints to FILE.rankR)");
 
   EvalOptions ev;
   CLI::App* eval = app.add_subcommand("eval", "Evaluate a policy in an environment");

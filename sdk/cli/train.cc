@@ -1,8 +1,17 @@
 // `lfd train`: fit a learner to demonstration files and save the policy
-// (and optionally a checkpoint to resume from).
+// (and optionally a checkpoint to resume from); with --mpi, one rank of a
+// data-parallel job under mpirun (docs/scaleout.md).
+#define LFD_EXPERIMENTAL_API  // lfd_collective, lfd_learner_set_collective
+#include <dlfcn.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include "lfd/lfd_mpi.h"
 
 #include "commands.h"
 #include "handles.h"
@@ -10,8 +19,64 @@
 #include "table.h"
 
 namespace lfd::cli {
+namespace {
 
-int run_train(const TrainOptions& o) {
+// `--mpi`: this process's rank of the job, from liblfd_mpi.so.1, which is
+// loaded only then, so the CLI runs where no MPI is installed.
+class MpiJob {
+ public:
+  MpiJob() {
+    // LFD_MPI_LIBRARY: another build of it (or, in tests, none).
+    const char* path = std::getenv("LFD_MPI_LIBRARY");
+    // RTLD_GLOBAL: Open MPI's own plugins resolve MPI's symbols through it.
+    lib_ = dlopen(path != nullptr && *path != '\0' ? path : "liblfd_mpi.so.1",
+                  RTLD_NOW | RTLD_GLOBAL);
+    if (lib_ == nullptr)
+      throw Failure(LFD_E_UNSUPPORTED,
+                    std::string("--mpi needs liblfd_mpi.so.1, which is built beside liblfd when "
+                                "Open MPI is installed (apt-get install libopenmpi-dev "
+                                "openmpi-bin, then rebuild); dlopen: ") + dlerror());
+    auto world = reinterpret_cast<lfd_mpi_collective_world_fn>(
+        dlsym(lib_, "lfd_mpi_collective_world"));
+    finalize_ = reinterpret_cast<lfd_mpi_finalize_fn>(dlsym(lib_, "lfd_mpi_finalize"));
+    if (world == nullptr || finalize_ == nullptr)
+      throw Failure(LFD_E_UNSUPPORTED, "liblfd_mpi.so.1 lacks lfd_mpi_collective_world or "
+                                       "lfd_mpi_finalize");
+    check(world(&coll_), "--mpi");
+  }
+  uint32_t rank() const { return coll_.rank; }
+  uint32_t size() const { return coll_.size; }
+  const lfd_collective* collective() const { return &coll_; }
+  // Every rank calls it after a success (MPI_Finalize synchronizes); a
+  // failed rank exits without it and mpirun ends the job.
+  void finish() { check(finalize_(), "--mpi"); }
+  // Rank r's own file: the path itself on rank 0, PATH.rankR on the others
+  // (each rank checkpoints its own state).
+  std::string rank_file(const std::string& path) const {
+    return rank() == 0 || path.empty() ? path : path + ".rank" + std::to_string(rank());
+  }
+
+ private:
+  void* lib_ = nullptr;  // kept loaded: MPI stays initialized until exit
+  lfd_collective coll_ = LFD_COLLECTIVE_INIT;
+  lfd_mpi_finalize_fn finalize_ = nullptr;
+};
+
+}  // namespace
+
+int run_train(const TrainOptions& options) {
+  std::unique_ptr<MpiJob> mpi;
+  TrainOptions o = options;
+  if (o.mpi) {
+    mpi = std::make_unique<MpiJob>();
+    o.checkpoint = mpi->rank_file(o.checkpoint);
+    o.resume = mpi->rank_file(o.resume);
+    // Rank 0 alone prints and writes the policy; every rank its checkpoint.
+    if (mpi->rank() != 0 && std::freopen("/dev/null", "w", stdout) == nullptr)
+      throw Failure(LFD_E_IO, "--mpi: cannot silence stdout on rank " +
+                                  std::to_string(mpi->rank()));
+  }
+  const bool writer = !mpi || mpi->rank() == 0;
   if (o.demos.empty() && o.resume.empty() && o.env.empty()) {
     throw UsageError(
         "give --demos FILE (offline learners), --env SPEC (online learners) or --resume "
@@ -22,7 +87,7 @@ int run_train(const TrainOptions& o) {
   }
   if (o.checkpoint_every > 0 && o.checkpoint.empty())
     throw UsageError("--checkpoint-every needs --checkpoint FILE (where to save)");
-  check_can_write(o.out, o.force);
+  if (writer) check_can_write(o.out, o.force);
   // Continuing a checkpoint in place (--resume X --checkpoint X) is no overwrite by surprise.
   if (!o.checkpoint.empty() && o.checkpoint != o.resume) check_can_write(o.checkpoint, o.force);
 
@@ -61,6 +126,7 @@ int run_train(const TrainOptions& o) {
     env = make_env(o.env);
     check(lfd_learner_set_env(learner.get(), env.get()));
   }
+  if (mpi) check(lfd_learner_set_collective(learner.get(), mpi->collective()));
 
   // 0 = the learner's configured budget (what --steps set, or its default;
   // after --resume, what is left of it), so that an interrupted run resumed
@@ -97,7 +163,7 @@ int run_train(const TrainOptions& o) {
     lfd_policy* raw_policy = nullptr;
     check(lfd_learner_export_policy(learner.get(), &raw_policy));
     Policy policy(raw_policy);
-    check(lfd_policy_save(policy.get(), o.out.c_str()));
+    if (writer) check(lfd_policy_save(policy.get(), o.out.c_str()));
     std::printf("saved %s (the policy so far)\n", o.out.c_str());
     if (o.checkpoint.empty()) {
       std::printf("no --checkpoint was given, so this run cannot be resumed\n");
@@ -117,9 +183,15 @@ int run_train(const TrainOptions& o) {
   lfd_policy* raw_policy = nullptr;
   check(lfd_learner_export_policy(learner.get(), &raw_policy));
   Policy policy(raw_policy);
-  check(lfd_policy_save(policy.get(), o.out.c_str()));
+  if (writer) check(lfd_policy_save(policy.get(), o.out.c_str()));
   if (!o.checkpoint.empty()) {
     check(lfd_learner_save_checkpoint(learner.get(), o.checkpoint.c_str()));
+  }
+  if (mpi) {
+    std::printf("%u ranks (MPI); each rank checkpoints its own state (rank r > 0: FILE.rankR)\n",
+                mpi->size());
+    mpi->finish();
+    if (!writer) return 0;
   }
 
   const struct lfd_policy_info pi = policy_info(policy.get());

@@ -18,7 +18,7 @@ import sys
 
 ROOT = os.path.abspath(next((a for a in sys.argv[1:] if not a.startswith("--")),
                             os.path.join(os.path.dirname(__file__), "..", "..")))
-CODE_DIRS = ["sdk", "adapters", "interop", "bindings", "samples", "bench", "tests", "include"]
+CODE_DIRS = ["sdk", "adapters", "interop", "mpi", "bindings", "samples", "bench", "tests", "include"]
 SOURCE_EXT = (".cc", ".h", ".c", ".py", ".inc")
 # Frozen copies of released public headers (tests/abi/v1_0/include: the 1.0
 # lfd.h, byte for byte), which the ABI tests compile old hosts against.
@@ -50,6 +50,7 @@ TOP_NAMESPACE = {
     "sdk/policy": "lfd", "sdk/learners": "lfd", "sdk/nn": "lfd::nn", "sdk/rl": "lfd::rl",
     "sdk/capi": "lfd::capi", "sdk/cli": "lfd::cli", "adapters/common": "lfd_adapter",
     "adapters/mujoco": "lfd_mujoco", "adapters/bullet": "lfd_bullet", "interop": "lfd_interop",
+    "mpi": "lfd_mpi",
 }
 NESTED_OK = {"internal", "testing"}
 
@@ -108,7 +109,7 @@ def check_includes(rel, text, errors):
             elif top not in BELOW and top not in ("schemas",):
                 errors.append("%s: includes %s, which is no sdk folder" % (rel, inc))
             continue
-        if any(rel.startswith(h + "/") for h in HOSTS) or rel.startswith(("adapters/", "interop/")):
+        if any(rel.startswith(h + "/") for h in HOSTS) or rel.startswith(("adapters/", "interop/", "mpi/")):
             if "/" in inc or not (os.path.exists(os.path.join(ROOT, here, inc)) or
                                   (rel.startswith("adapters/") and os.path.exists(
                                       os.path.join(ROOT, "adapters/common", inc)))):
