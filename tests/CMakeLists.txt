@@ -114,7 +114,7 @@ endif()
 
 # Scale-out under mpirun (tests/mpi). Not in sanitized builds: Open MPI's
 # own allocations would be reported as leaks; the same protocol runs there
-# through lfd_capi_tests' thread collective (capi/collective_test.cc).
+# through lfd_capi_tests' thread collective (capi/api_collective_test.cc).
 if(NOT LFD_SANITIZE)
   add_subdirectory(mpi)
 endif()

@@ -3,7 +3,7 @@
 # run_mpi.sh, which bounds the time so that a hang fails. Without MPI the
 # tests are still registered as one failing test: a missing dependency fails,
 # it does not skip. (The thread-collective tests of the same jobs are in
-# lfd_capi_tests, collective_test.cc, and run in every build.)
+# lfd_capi_tests, api_collective_test.cc, and run in every build.)
 set(run_mpi ${CMAKE_CURRENT_SOURCE_DIR}/run_mpi.sh)
 if(NOT LFD_MPI_FOUND)
   add_test(NAME mpi.available COMMAND sh -c
