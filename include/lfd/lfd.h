@@ -1470,24 +1470,27 @@ typedef struct lfd_collective {
 
 /** Makes `learner` one replica of a data-parallel job over `collective`
  *  (copied in; `user` must stay valid while the learner trains). NULL, or
- *  size 1, is a single process again. Learners that can be replicated:
- *  "ppo" and "bc" (docs/scaleout.md lists what the replicas share); any
- *  other refuses size > 1. Call it before training; a started learner (one
- *  loaded from a checkpoint) accepts only the rank and size it was trained
- *  with, and its first iteration then checks that every rank holds the same
- *  parameters. During training every rank broadcasts rank 0's parameters
- *  first, averages gradients before each optimizer step, merges
- *  normalizer statistics exactly, and compares a parameter checksum after
- *  every iteration (a divergence is LFD_E_STATE on every rank). A failure on
- *  one rank (an env error, a cancel, a pause) reaches the others at the next
- *  collective: every rank's call fails, the others' with the failing rank's
- *  status and a message naming it. Steps count over all ranks (ppo's
- *  total_steps is the job's env steps). Only rank 0 writes the learning
- *  curve. Errors: LFD_E_INVALID_HANDLE, LFD_E_BUSY, LFD_E_INVALID_ARGUMENT
- *  (struct_size too small, size 0 or above LFD_COLLECTIVE_MAX_SIZE, rank
- *  not below size, reserved not 0, a NULL callback with size > 1),
- *  LFD_E_UNSUPPORTED (a learner that cannot be replicated), LFD_E_STATE (a
- *  started learner given another rank or size). */
+ *  size 1, is a single process again (bit for bit; nothing is called).
+ *  Learners that can be replicated: "ppo", "trpo" and "bc"
+ *  (docs/scaleout.md lists what the replicas share); any other refuses
+ *  size > 1. Call it before training; a started learner (one loaded from a
+ *  checkpoint) accepts only the rank and size it was trained with, and its
+ *  first iteration then checks that every rank holds the same parameters.
+ *  During training every rank starts from rank 0's parameters, averages
+ *  gradients (trpo: also Fisher-vector products and line-search values)
+ *  before each step, merges normalizer statistics exactly, and compares a
+ *  parameter checksum after every iteration (a divergence is LFD_E_STATE
+ *  on every rank). A failure on one rank (an env error, a cancel) reaches
+ *  the others at the next collective: every rank's call fails, the others'
+ *  with the failing rank's status and a message naming it; a pause on any
+ *  rank pauses all after the same iteration. Steps count over all ranks
+ *  (ppo's and trpo's total_steps are the job's env steps). Only rank 0
+ *  writes the learning curve. Errors: LFD_E_INVALID_HANDLE, LFD_E_BUSY,
+ *  LFD_E_INVALID_ARGUMENT (struct_size too small, size 0 or above
+ *  LFD_COLLECTIVE_MAX_SIZE, rank not below size, reserved not 0, a NULL
+ *  callback with size > 1), LFD_E_UNSUPPORTED (a learner that cannot be
+ *  replicated), LFD_E_STATE (a started learner given another rank or
+ *  size). */
 LFD_API lfd_status lfd_learner_set_collective(lfd_learner* learner,
                                               const lfd_collective* collective);
 

@@ -124,8 +124,30 @@ void Collective::check_identical(const double* values, size_t n, const char* wha
   check_hash(distributed() ? fnv1a(values, n * sizeof(double)) : 0, what, local);
 }
 
+void Collective::check_identical(const std::string& bytes, const char* what,
+                                 std::exception_ptr local) const {
+  check_hash(distributed() ? fnv1a(bytes.data(), bytes.size()) : 0, what, local);
+}
+
 void Collective::broadcast_from_root(float* values, size_t n, const char* what) const {
-  if (distributed()) broadcast(values, n * sizeof(float), 0, what);
+  if (!distributed()) return;
+  // The same count everywhere first (another env or dataset gives other
+  // shapes): a broadcast of different sizes would not fail cleanly.
+  uint64_t n0 = n;
+  broadcast(&n0, sizeof n0, 0, what);
+  std::exception_ptr err;
+  if (n0 != n) {
+    try {
+      fail(LFD_E_STATE,
+           "replicas diverged: %s have %zu values on rank %u and %llu on rank 0 (every rank needs "
+           "the same env and demonstrations)",
+           what, n, rank(), static_cast<unsigned long long>(n0));
+    } catch (...) {
+      err = std::current_exception();
+    }
+  }
+  agree(err, what);
+  broadcast(values, n * sizeof(float), 0, what);
 }
 
 void Collective::broadcast_from_root(std::vector<double>& values, const char* what) const {

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <exception>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace lfd {
@@ -60,6 +61,8 @@ class Collective {
   void check_identical(const float* values, size_t n, const char* what,
                        std::exception_ptr local = nullptr) const;
   void check_identical(const double* values, size_t n, const char* what,
+                       std::exception_ptr local = nullptr) const;
+  void check_identical(const std::string& bytes, const char* what,
                        std::exception_ptr local = nullptr) const;
   // values <- rank 0's values (a start from the same parameters).
   void broadcast_from_root(float* values, size_t n, const char* what) const;

@@ -119,6 +119,7 @@ VecEnv& ActorCriticLearner::begin_iteration() {
     coll_->agreed("the start of an iteration (preparing the model, binding the env copies)",
                   start);
     if (!replicas_synced_) {
+      check_replica_config();
       nn::Vector p;
       ac_.get_params(&p);
       if (iteration_ == 0) {

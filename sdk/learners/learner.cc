@@ -50,13 +50,20 @@ LearnerState Learner::save_state() const {
   return st;
 }
 
+void Learner::check_replica_config() const {
+  Config c = resolved_;
+  c.erase("curve_file");
+  coll_->check_identical(algorithm() + "\n" + config_to_text(c),
+                         "the learner's algorithm and config (every rank needs the same)");
+}
+
 void Learner::set_collective(std::shared_ptr<const Collective> c) {
   if (!c) c = single_process_collective();
   const uint32_t rank = c->rank(), size = c->size();
   if (size > 1 && !replicable())
     fail(LFD_E_UNSUPPORTED,
          "learner '%s' cannot be one replica of a data-parallel job (size %u); the learners "
-         "that can are ppo and bc (docs/scaleout.md)",
+         "that can are ppo, trpo and bc (docs/scaleout.md)",
          algorithm().c_str(), size);
   if (started_ && (rank != replica_rank_ || size != replica_size_))
     fail(LFD_E_STATE,

@@ -95,6 +95,10 @@ class Learner {
     ar.nested(prefix, [&](StateArchive& sub) { inner.describe_state(sub); });
   }
 
+  // A replica's first check: every rank has the same algorithm and config
+  // (curve_file aside: only rank 0 writes it). Ranks whose configs differ
+  // would not even call the same collectives; LFD_E_STATE on every rank.
+  void check_replica_config() const;
   // Called by set_collective on a learner that has not started, after the
   // replica was set: the learner derives its rank's seeds.
   virtual void on_replica_set() {}

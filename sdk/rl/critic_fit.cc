@@ -62,8 +62,29 @@ double critic_loss(nn::Mlp& vf, const nn::Matrix& obs, const nn::RowVector& targ
 }
 
 CriticFitStats fit_critic(nn::Mlp& vf, const nn::Matrix& obs, const nn::RowVector& targets,
-                          const CriticFitOptions& o, nn::Adam* adam, Rng* rng) {
+                          const CriticFitOptions& o, nn::Adam* adam, Rng* rng,
+                          const Collective* coll) {
   check_shapes(vf, obs, targets);
+  // The loss (and gradient, and MSE) of this rank's batch, or their mean
+  // over the ranks.
+  const bool dist = coll != nullptr && coll->distributed();
+  std::vector<double> red;
+  const auto loss_of = [&](const nn::Matrix& x, const nn::RowVector& t, nn::Vector* g,
+                           double* mse) {
+    double l = critic_loss(vf, x, t, o.l2, g, mse);
+    if (!dist) return l;
+    const size_t n = g ? static_cast<size_t>(g->size()) : 0;
+    red.assign(n + 2, 0.0);
+    red[0] = l;
+    red[1] = mse ? *mse : 0.0;
+    for (size_t i = 0; i < n; ++i) red[2 + i] = (*g)[static_cast<Eigen::Index>(i)];
+    coll->sum(red.data(), red.size(), "critic loss and gradient");
+    const double inv = 1.0 / coll->size();
+    for (size_t i = 0; i < n; ++i)
+      (*g)[static_cast<Eigen::Index>(i)] = static_cast<float>(red[2 + i] * inv);
+    if (mse) *mse = red[1] * inv;
+    return red[0] * inv;
+  };
   if (o.method == CriticMethod::kLbfgs && (o.lbfgs_iters < 1 || o.lbfgs_history < 1))
     fail(LFD_E_INVALID_ARGUMENT, "critic fit: lbfgs_iters (%d) and lbfgs_history (%d) must be "
          ">= 1", o.lbfgs_iters, o.lbfgs_history);
@@ -77,7 +98,7 @@ CriticFitStats fit_critic(nn::Mlp& vf, const nn::Matrix& obs, const nn::RowVecto
   }
   CriticFitStats st;
   const nn::Vector start = vf.params();
-  st.loss_before = critic_loss(vf, obs, targets, o.l2, nullptr);
+  st.loss_before = loss_of(obs, targets, nullptr, nullptr);
   if (!std::isfinite(st.loss_before))
     fail(LFD_E_NUMERIC, "critic fit: the value loss before fitting is not finite (%g)",
          st.loss_before);
@@ -90,7 +111,7 @@ CriticFitStats fit_critic(nn::Mlp& vf, const nn::Matrix& obs, const nn::RowVecto
       const nn::LbfgsResult r = nn::lbfgs_minimize(
           [&](const nn::Vector& p, nn::Vector* g) {
             vf.params() = p;
-            return critic_loss(vf, obs, targets, o.l2, g);
+            return loss_of(obs, targets, g, nullptr);
           },
           &x, lo);
       vf.params() = x;
@@ -115,7 +136,7 @@ CriticFitStats fit_critic(nn::Mlp& vf, const nn::Matrix& obs, const nn::RowVecto
             x.col(j) = obs.col(perm[static_cast<size_t>(b0 + j)]);
             t[j] = targets[perm[static_cast<size_t>(b0 + j)]];
           }
-          const double l = critic_loss(vf, x, t, o.l2, &g);
+          const double l = loss_of(x, t, &g, nullptr);
           if (!std::isfinite(l))
             fail(LFD_E_NUMERIC, "critic fit: the minibatch value loss is not finite (%g)", l);
           adam->step(vf.params(), g);
@@ -124,7 +145,7 @@ CriticFitStats fit_critic(nn::Mlp& vf, const nn::Matrix& obs, const nn::RowVecto
         }
       }
     }
-    st.loss_after = critic_loss(vf, obs, targets, o.l2, nullptr, &st.mse_after);
+    st.loss_after = loss_of(obs, targets, nullptr, &st.mse_after);
     if (!std::isfinite(st.loss_after))
       fail(LFD_E_NUMERIC, "critic fit: the value loss after fitting is not finite (%g)",
            st.loss_after);
@@ -136,14 +157,14 @@ CriticFitStats fit_critic(nn::Mlp& vf, const nn::Matrix& obs, const nn::RowVecto
 }
 
 CriticFitStats fit_critic(ActorCritic& ac, const RolloutBuffer& buf, const CriticFitOptions& o,
-                          nn::Adam* adam, Rng* rng) {
+                          nn::Adam* adam, Rng* rng, const Collective* coll) {
   if (buf.ret.size() != buf.size() || static_cast<size_t>(buf.obs.cols()) != buf.size())
     fail(LFD_E_DIMENSION, "critic fit: the rollout buffer has %zu returns and %lld observations "
          "for %zu steps; call compute_advantages first", buf.ret.size(),
          static_cast<long long>(buf.obs.cols()), buf.size());
   const nn::RowVector targets =
       Eigen::Map<const nn::RowVector>(buf.ret.data(), static_cast<Eigen::Index>(buf.ret.size()));
-  return fit_critic(ac.vf(), buf.obs, targets, o, adam, rng);
+  return fit_critic(ac.vf(), buf.obs, targets, o, adam, rng, coll);
 }
 
 }  // namespace lfd::rl

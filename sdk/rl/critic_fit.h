@@ -16,6 +16,7 @@
 
 #include <cstdint>
 
+#include "core/collective.h"
 #include "core/rng.h"
 #include "nn/adam.h"
 #include "nn/mlp.h"
@@ -57,14 +58,18 @@ double critic_loss(nn::Mlp& vf, const nn::Matrix& obs, const nn::RowVector& targ
 // `rng` (minibatch order) are required for kAdam and unused for kLbfgs.
 // Throws as critic_loss, LFD_E_INVALID_ARGUMENT for bad options or a missing
 // adam/rng, LFD_E_NUMERIC when the loss is not finite (vf unchanged then).
+// With a distributed `coll` (core/collective.h; not owned), every loss and
+// gradient is the mean over the ranks of their own batches' (equal sizes),
+// so L-BFGS and Adam take the same steps on every rank.
 CriticFitStats fit_critic(nn::Mlp& vf, const nn::Matrix& obs, const nn::RowVector& targets,
                           const CriticFitOptions& o, nn::Adam* adam = nullptr,
-                          Rng* rng = nullptr);
+                          Rng* rng = nullptr, const Collective* coll = nullptr);
 
 // The same for an ActorCritic's "vf" on a filled buffer: observations
 // buf.obs, targets buf.ret (after compute_advantages).
 CriticFitStats fit_critic(ActorCritic& ac, const RolloutBuffer& buf, const CriticFitOptions& o,
-                          nn::Adam* adam = nullptr, Rng* rng = nullptr);
+                          nn::Adam* adam = nullptr, Rng* rng = nullptr,
+                          const Collective* coll = nullptr);
 
 }  // namespace lfd::rl
 

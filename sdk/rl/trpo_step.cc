@@ -1,6 +1,7 @@
 #include "rl/trpo_step.h"
 
 #include <cmath>
+#include <vector>
 
 #include "core/error.h"
 
@@ -89,9 +90,24 @@ TrpoStepStats trust_region_step(const TrustRegionProblem& p, const TrpoStepOptio
 }
 
 TrpoStepStats trpo_step(const PolicyRef& policy, const SurrogateBatch& batch,
-                        const TrpoStepOptions& o, const TrpoStepHooks& hooks) {
+                        const TrpoStepOptions& o, const TrpoStepHooks& hooks,
+                        const Collective* coll) {
   check_options(o);
   check_policy(policy, "trpo step");
+  const bool dist = coll != nullptr && coll->distributed();
+  const double inv = dist ? 1.0 / coll->size() : 1.0;
+  std::vector<double> red;
+  // The mean over the ranks of a vector and some scalars, in place.
+  const auto mean = [&](nn::Vector* v, double* s, size_t ns, const char* what) {
+    const size_t n = v ? static_cast<size_t>(v->size()) : 0;
+    red.resize(n + ns);
+    for (size_t i = 0; i < ns; ++i) red[i] = s[i];
+    for (size_t i = 0; i < n; ++i) red[ns + i] = (*v)[static_cast<Eigen::Index>(i)];
+    coll->sum(red.data(), red.size(), what);
+    for (size_t i = 0; i < ns; ++i) s[i] = red[i] * inv;
+    for (size_t i = 0; i < n; ++i)
+      (*v)[static_cast<Eigen::Index>(i)] = static_cast<float>(red[ns + i] * inv);
+  };
   TrustRegionProblem p;
   p.theta0 = policy_get_params(policy);
   p.surrogate0 = policy_surrogate(policy, batch, &p.g);
@@ -103,14 +119,25 @@ TrpoStepStats trpo_step(const PolicyRef& policy, const SurrogateBatch& batch,
            "policy %lld", static_cast<long long>(gt.size()), static_cast<long long>(p.g.size()));
     p.g += gt;
   }
+  if (dist) mean(&p.g, &p.surrogate0, 1, "trpo surrogate gradient");
   FisherVectorProduct fvp(policy, batch.obs, o.damping);
-  p.hvp = [&](const nn::Vector& v) { return fvp.apply(v); };
+  p.hvp = [&](const nn::Vector& v) {
+    nn::Vector hv = fvp.apply(v);
+    if (dist) mean(&hv, nullptr, 0, "trpo Fisher-vector product");
+    return hv;
+  };
   p.set_params = [&](const nn::Vector& t) { policy_set_params(policy, t); };
   p.evaluate = [&]() {
     TrialResult r;
     r.surrogate = policy_surrogate(policy, batch, nullptr);
     if (hooks.objective_term) r.surrogate += hooks.objective_term(nullptr);
     r.kl = policy_mean_kl(policy, batch.obs, fvp.old_distribution(), nullptr);
+    if (dist) {
+      double s[2] = {r.surrogate, r.kl};
+      mean(nullptr, s, 2, "trpo line-search surrogate and KL");
+      r.surrogate = s[0];
+      r.kl = s[1];
+    }
     return r;
   };
   try {

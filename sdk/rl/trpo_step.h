@@ -23,6 +23,7 @@
 
 #include <functional>
 
+#include "core/collective.h"
 #include "nn/tensor.h"
 #include "rl/conjugate_gradient.h"
 #include "rl/fisher.h"
@@ -106,9 +107,14 @@ TrpoStepStats trust_region_step(const TrustRegionProblem& p, const TrpoStepOptio
 // The step on a policy: surrogate and its gradient from policy_surrogate,
 // Fisher products on batch.obs (FisherVectorProduct with o.damping), KL
 // from policy_mean_kl against theta_old's distributions on batch.obs.
-// Overwrites policy.net->grads().
+// Overwrites policy.net->grads(). With a distributed `coll` (not owned;
+// every rank's batch of the same size): the surrogate and its gradient, every
+// Fisher-vector product and every trial's surrogate and KL are the means
+// over the ranks, so CG and the line search take the same step on every
+// rank. Hooks are not averaged (replicated learners use none).
 TrpoStepStats trpo_step(const PolicyRef& policy, const SurrogateBatch& batch,
-                        const TrpoStepOptions& o, const TrpoStepHooks& hooks = TrpoStepHooks());
+                        const TrpoStepOptions& o, const TrpoStepHooks& hooks = TrpoStepHooks(),
+                        const Collective* coll = nullptr);
 
 }  // namespace lfd::rl
 

@@ -1,5 +1,5 @@
 // lfd_learner_set_collective: refusals of bad structs, and data-parallel
-// ppo and bc driven by a host's own collective (threads of this process,
+// ppo, trpo and bc driven by a host's own collective (threads of this process,
 // tests/mpi/thread_collective.h). The same jobs under mpirun are
 // tests/mpi/mpi_host.cc.
 #define LFD_EXPERIMENTAL_API
@@ -82,11 +82,14 @@ TEST(Collective, BadStructsAreRefusedNamingTheField) {
   EXPECT_LFD_OK(lfd_learner_set_collective(ppo, &c));
   lfd_learner_destroy(ppo);
   // Learners that cannot be replicated say which can.
-  lfd_learner* trpo = make("trpo");
-  EXPECT_LFD_ERR(lfd_learner_set_collective(trpo, &c), LFD_E_UNSUPPORTED, "ppo and bc");
-  c = LFD_COLLECTIVE_INIT;
-  EXPECT_LFD_OK(lfd_learner_set_collective(trpo, &c));
-  lfd_learner_destroy(trpo);
+  for (const char* algo : {"irpo", "softguide", "vins"}) {
+    lfd_learner* other = make(algo);
+    c = ok_struct(1, 2);
+    EXPECT_LFD_ERR(lfd_learner_set_collective(other, &c), LFD_E_UNSUPPORTED, "ppo, trpo and bc");
+    c = LFD_COLLECTIVE_INIT;
+    EXPECT_LFD_OK(lfd_learner_set_collective(other, &c));
+    lfd_learner_destroy(other);
+  }
 }
 
 TEST(Collective, AStartedLearnerKeepsItsRankAndSize) {
@@ -119,7 +122,7 @@ lfd_status failing_bcast(void*, size_t, uint32_t, void*) {
 }
 
 TEST(Collective, ACallbackFailureNamesTheOperation) {
-  for (const char* algo : {"ppo", "bc"}) {
+  for (const char* algo : {"ppo", "trpo", "bc"}) {
     lfd_collective c = ok_struct(1, 2);
     c.broadcast = failing_bcast;
     ReplicaOptions o;
@@ -133,7 +136,7 @@ TEST(Collective, ACallbackFailureNamesTheOperation) {
 
 // Size 1 is the single process, bit for bit, and calls nothing.
 TEST(Collective, OneRankIsTheSingleProcess) {
-  for (const char* algo : {"ppo", "bc"}) {
+  for (const char* algo : {"ppo", "trpo", "bc"}) {
     ReplicaOptions o;
     o.algo = algo;
     ReplicaResult alone, one;
@@ -150,7 +153,7 @@ TEST(Collective, OneRankIsTheSingleProcess) {
 // Two replicas end with the same parameters; they learned from both ranks'
 // data (not the single process's result), and ppo's steps count the job's.
 TEST(Collective, TwoThreadReplicasEndIdentical) {
-  for (const char* algo : {"ppo", "bc"}) {
+  for (const char* algo : {"ppo", "trpo", "bc"}) {
     ReplicaOptions o;
     o.algo = algo;
     const auto res = run_threads({o, o});
@@ -176,17 +179,33 @@ TEST(Collective, AFailingRankStopsTheOthers) {
       << res[0].error;
 }
 
-// Replicas given different configs diverge; the checksum says so on both.
-TEST(Collective, DivergingReplicasFailLoudly) {
-  for (const char* algo : {"ppo", "bc"}) {
+// Replicas given different configs are refused at their first iteration
+// (they would not even call the same collectives), on both ranks.
+TEST(Collective, ReplicasWithOtherConfigsFailLoudly) {
+  for (const char* algo : {"ppo", "trpo", "bc"}) {
     ReplicaOptions a, b;
     a.algo = b.algo = algo;
-    b.extra_config = "lr=0.01";
+    b.extra_config = std::string(algo) == "trpo" ? "max_kl=0.05" : "lr=0.01";
     const auto res = run_threads({a, b});
     for (int r = 0; r < 2; ++r) {
       EXPECT_EQ(res[r].status, LFD_E_STATE) << algo << " " << r << ": " << res[r].error;
-      EXPECT_NE(res[r].error.find("replicas diverged"), std::string::npos) << res[r].error;
+      EXPECT_NE(res[r].error.find("replicas diverged: the learner's algorithm and config"),
+                std::string::npos)
+          << res[r].error;
     }
+  }
+}
+
+// bc replicas need the same demonstrations (each samples its own shard).
+TEST(Collective, BcReplicasWithOtherDemonstrationsFailLoudly) {
+  ReplicaOptions a, b;
+  a.algo = b.algo = "bc";
+  b.demo_seed = 100;
+  const auto res = run_threads({a, b});
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_EQ(res[r].status, LFD_E_STATE) << r << ": " << res[r].error;
+    EXPECT_NE(res[r].error.find("replicas diverged: the demonstrations"), std::string::npos)
+        << res[r].error;
   }
 }
 
@@ -194,7 +213,7 @@ TEST(Collective, DivergingReplicasFailLoudly) {
 // same ranks ends bit for bit where the uninterrupted job ends.
 TEST(Collective, TwoRankResumeIsBitExact) {
   lfd_test::TempDir dir;
-  for (const char* algo : {"ppo", "bc"}) {
+  for (const char* algo : {"ppo", "trpo", "bc"}) {
     ReplicaOptions whole;
     whole.algo = algo;
     const auto a = run_threads({whole, whole});
@@ -202,7 +221,7 @@ TEST(Collective, TwoRankResumeIsBitExact) {
     std::vector<ReplicaOptions> split(2, whole);
     for (int r = 0; r < 2; ++r) {
       split[r].checkpoint = dir.file(std::string(algo) + ".rank" + std::to_string(r) + ".lfdc");
-      split[r].first_budget = std::string(algo) == "ppo" ? 256 : 25;
+      split[r].first_budget = std::string(algo) == "bc" ? 25 : 256;
     }
     const auto b = run_threads(split);
     ASSERT_EQ(b[0].status, LFD_OK) << b[0].error;

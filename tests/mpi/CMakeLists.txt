@@ -20,13 +20,16 @@ set_target_properties(lfd_mpi_host PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/l
 
 set(host $<TARGET_FILE:lfd_mpi_host>)
 add_test(NAME mpi.ppo_replicas_identical COMMAND ${run_mpi} ${LFD_MPIEXEC} 2 ok 120 ${host} identical ppo)
+add_test(NAME mpi.trpo_replicas_identical COMMAND ${run_mpi} ${LFD_MPIEXEC} 2 ok 120 ${host} identical trpo)
 add_test(NAME mpi.bc_replicas_identical COMMAND ${run_mpi} ${LFD_MPIEXEC} 2 ok 120 ${host} identical bc)
 add_test(NAME mpi.failing_rank_stops_all COMMAND ${run_mpi} ${LFD_MPIEXEC} 2 ok 120 ${host} fail)
 add_test(NAME mpi.killed_rank_ends_job COMMAND ${run_mpi} ${LFD_MPIEXEC} 2 fails 60 ${host} kill)
 add_test(NAME mpi.ppo_resume_bit_exact COMMAND ${run_mpi} ${LFD_MPIEXEC} 2 ok 120 ${host} resume ppo)
+add_test(NAME mpi.trpo_resume_bit_exact COMMAND ${run_mpi} ${LFD_MPIEXEC} 2 ok 120 ${host} resume trpo)
 add_test(NAME mpi.bc_resume_bit_exact COMMAND ${run_mpi} ${LFD_MPIEXEC} 2 ok 120 ${host} resume bc)
 add_test(NAME mpi.cli_train COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_mpi_test.sh ${run_mpi}
   ${LFD_MPIEXEC} $<TARGET_FILE:lfd_cli>)
-set_tests_properties(mpi.ppo_replicas_identical mpi.bc_replicas_identical
-  mpi.failing_rank_stops_all mpi.killed_rank_ends_job mpi.ppo_resume_bit_exact
-  mpi.bc_resume_bit_exact mpi.cli_train PROPERTIES LABELS mpi TIMEOUT 300)
+set_tests_properties(mpi.ppo_replicas_identical mpi.trpo_replicas_identical
+  mpi.bc_replicas_identical mpi.failing_rank_stops_all mpi.killed_rank_ends_job
+  mpi.ppo_resume_bit_exact mpi.trpo_resume_bit_exact mpi.bc_resume_bit_exact mpi.cli_train
+  PROPERTIES LABELS mpi TIMEOUT 300)

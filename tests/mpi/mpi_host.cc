@@ -2,13 +2,13 @@
 // `mpirun -np 2 --oversubscribe`): a host that takes its collective from
 // liblfd_mpi and trains the jobs of replica_job.h.
 //
-//   mpi_host identical ppo|bc   the ranks end with the same parameters, and
+//   mpi_host identical ALGO     the ranks end with the same parameters, and
 //                               rank 0's equal those of the same job run by
 //                               two threads with a host's own collective
 //   mpi_host fail               rank 1's env fails in its second rollout:
 //                               both ranks' training calls fail, rank 0's
 //                               naming rank 1
-//   mpi_host resume ppo|bc      each rank checkpoints, loads and finishes;
+//   mpi_host resume ALGO        each rank checkpoints, loads and finishes;
 //                               bit for bit the uninterrupted job
 //   mpi_host kill               rank 1 kills itself with SIGKILL in its
 //                               second rollout (mpirun must end rank 0)
@@ -99,7 +99,7 @@ int resume(const lfd_collective& c, const std::string& algo) {
   if (mkdtemp(dir) == nullptr) return 1;
   lfd_test::ReplicaOptions split = whole;
   split.checkpoint = std::string(dir) + "/rank" + std::to_string(c.rank) + ".lfdc";
-  split.first_budget = algo == "ppo" ? 256 : 25;
+  split.first_budget = algo == "bc" ? 25 : 256;
   lfd_test::run_replica(split, &c, &b);
   expect(b.status == LFD_OK, "resumed job: " + b.error);
   expect(a.actions == b.actions, algo + ": the resumed job differs from the whole one");
@@ -128,7 +128,7 @@ int kill_rank_1(const lfd_collective& c) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: mpi_host identical|fail|resume|kill [ppo|bc]\n");
+    std::fprintf(stderr, "usage: mpi_host identical|fail|resume|kill [ppo|trpo|bc]\n");
     return 2;
   }
   lfd_collective c = LFD_COLLECTIVE_INIT;

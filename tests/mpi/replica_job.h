@@ -1,5 +1,5 @@
 // One replica of the small data-parallel jobs the scale-out tests run
-// (tests/capi/collective_test.cc with threads, tests/mpi/mpi_host.cc under
+// (tests/capi/api_collective_test.cc with threads, tests/mpi/mpi_host.cc under
 // mpirun): the same learner, config, env and demonstrations on every rank,
 // so that the results of the two kinds of collective can be compared.
 #ifndef LFD_TESTS_MPI_REPLICA_JOB_H_
@@ -19,10 +19,11 @@
 namespace lfd_test {
 
 struct ReplicaOptions {
-  std::string algo = "ppo";     // "ppo" (builtin:point_reach) or "bc" (its demonstrations)
+  std::string algo = "ppo";     // "ppo", "trpo" (builtin:point_reach) or "bc" (its demos)
   std::string extra_config;     // appended to the job's config ("lr=0.01;seed=4")
   uint32_t fail_at_step = 0;    // > 0: this replica's env fails at that env step
   bool die_instead = false;     // ... or the process kills itself there (SIGKILL)
+  uint64_t demo_seed = 0;       // bc: the seed of its recorded demonstrations
   std::string checkpoint;       // non-empty: train `first_budget`, save here, load, finish
   uint64_t first_budget = 0;
 };
@@ -85,12 +86,13 @@ inline lfd_status fail_with(ReplicaResult* r, lfd_status st) {
 }  // namespace internal
 
 inline const char* replica_config(const std::string& algo) {
-  // ppo: 2 envs x 64 steps per rank and rollout; 768 job steps = 3
+  // ppo, trpo: 2 envs x 64 steps per rank and rollout; 768 job steps = 3
   // iterations with 2 ranks. bc: 60 gradient steps of 32 per rank.
-  return algo == "ppo"
-             ? "num_envs=2;steps_per_rollout=64;steps=768;epochs=2;minibatch_size=32;"
-               "hidden=16,16;seed=3"
-             : "steps=60;batch_size=32;hidden=16,16;seed=3;validation_fraction=0.2;patience=1000";
+  if (algo == "ppo")
+    return "num_envs=2;steps_per_rollout=64;steps=768;epochs=2;minibatch_size=32;"
+           "hidden=16,16;seed=3";
+  if (algo == "trpo") return "num_envs=2;steps_per_rollout=64;steps=768;hidden=16,16;seed=3";
+  return "steps=60;batch_size=32;hidden=16,16;seed=3;validation_fraction=0.2;patience=1000";
 }
 
 // Trains one replica over `c` (NULL: alone) and fills *out.
@@ -133,6 +135,7 @@ inline lfd_status run_replica(const ReplicaOptions& o, const lfd_collective* c,
     lfd_record_options ro = LFD_RECORD_OPTIONS_INIT;
     ro.episodes = 8;
     ro.noise = 0.1f;
+    ro.seed = o.demo_seed;
     if ((st = lfd_record(point, nullptr, &ro, demos, nullptr, nullptr)) != LFD_OK)
       return fail_with(out, st);
   }
@@ -149,7 +152,7 @@ inline lfd_status run_replica(const ReplicaOptions& o, const lfd_collective* c,
   };
   auto bind = [&]() -> lfd_status {
     lfd_status s;
-    if (o.algo == "ppo" && (s = lfd_learner_set_env(l, env)) != LFD_OK) return s;
+    if (o.algo != "bc" && (s = lfd_learner_set_env(l, env)) != LFD_OK) return s;
     return lfd_learner_set_collective(l, c);
   };
   if ((st = make()) != LFD_OK || (st = bind()) != LFD_OK) return fail_with(out, st);

@@ -311,6 +311,7 @@ void BcLearner::end_epoch(TrainReport& report) {
 
 void BcLearner::sync_replicas() {
   if (replicas_synced_) return;
+  check_replica_config();
   const auto data_ok = [&] {
     coll_->check_identical(data_.obs.data(), static_cast<size_t>(data_.obs.size()),
                            "the demonstrations' observations (every rank needs the same "

@@ -45,6 +45,8 @@ class SoftguideLearner : public TrpoLearner {
   explicit SoftguideLearner(const Config& cfg);
 
   std::string algorithm() const override { return "softguide"; }
+  // Its step, discrepancy and discriminator are not averaged over ranks yet.
+  bool replicable() const override { return false; }
   void add_demonstrations(const Dataset& ds) override;
 
   // d_k of iteration k (0-based); with a relative tolerance, once the first

@@ -50,7 +50,7 @@ void TrpoLearner::read_trpo_config(ConfigReader& r, uint64_t rng_salt,
 
 rl::TrpoStepStats TrpoLearner::policy_step(const rl::PolicyRef& p,
                                            const rl::SurrogateBatch& batch) {
-  return rl::trpo_step(p, batch, step_);
+  return rl::trpo_step(p, batch, step_, rl::TrpoStepHooks(), coll_.get());
 }
 
 void TrpoLearner::prepare() {
@@ -116,7 +116,12 @@ TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progres
     const rl::PolicyDist d = rl::policy_distribution(p, batch.obs);
     stats.entropy = ac_.discrete() ? static_cast<double>(nn::categorical_entropy(d.logits).mean())
                                    : static_cast<double>(nn::gaussian_entropy(d.gaussian).mean());
-    stats.critic = rl::fit_critic(ac_, buf_, critic_, &critic_adam_, &rng_);
+    if (coll_->distributed()) {
+      double e = stats.entropy;
+      coll_->sum(&e, 1, "trpo entropy");
+      stats.entropy = e / coll_->size();
+    }
+    stats.critic = rl::fit_critic(ac_, buf_, critic_, &critic_adam_, &rng_, coll_.get());
   } catch (...) {
     collector_ = col_before;
     rng_ = rng_before;
@@ -127,11 +132,11 @@ TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progres
     throw;
   }
   last_stats_ = stats;
-  steps_ += buf_.size();
+  steps_ += buf_.size() * coll_->size();  // the job's env steps
   ++iteration_;
   CurveRow row;
   row.steps = steps_;
-  summarize_episodes(eps, &last_return_, &row);
+  summarize_rollout(eps, &row);
   row.values = {stats.step.improvement, stats.step.expected_improvement, stats.step.kl,
                 stats.step.step_fraction, stats.critic.mse_after, stats.entropy};
   const std::vector<double> extra = extra_curve_values();

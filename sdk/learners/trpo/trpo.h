@@ -40,6 +40,8 @@ class TrpoLearner : public ActorCriticLearner {
   explicit TrpoLearner(const Config& cfg);
 
   std::string algorithm() const override { return "trpo"; }
+  // Data parallel (docs/scaleout.md); learners built on it say for themselves.
+  bool replicable() const override { return true; }
   TrainReport iterate(uint64_t budget_left, ProgressReporter& progress) override;
 
   const TrpoIterationStats& last_stats() const { return last_stats_; }
