@@ -68,13 +68,32 @@ void Collector::collect(VecEnv& vec, const ActorCritic& ac, uint64_t k, Rng& rng
   ret_f_.resize(n);
   flags_.resize(n);
 
-  // Replicas (core/collective.h): each rank its own env seeds, the
-  // statistics merged every step, and every step's outcome agreed on, so a
-  // rank whose env fails stops the others at the same step.
+  // Replicas (core/collective.h): each rank its own env seeds; the ranks
+  // run their rollouts independently, normalizing with the statistics of
+  // the rollout's start (the same on every rank), and merge every rank's
+  // observations and returns into them once, at the end, together with
+  // every rank's outcome (a rank whose env fails stops the others there).
   const bool dist = coll_ != nullptr && coll_->distributed();
-  const std::string stage =
-      dist ? strformat("rollout %llu", static_cast<unsigned long long>(k)) : std::string();
-  auto start = [&] {
+  const size_t obs_sums = opt_.normalize_obs ? 1 + 2 * static_cast<size_t>(od) : 0;
+  if (dist) sums_.assign(obs_sums + (opt_.normalize_reward ? 3 : 0), 0.0);
+  // Adds rows to a normalizer, or to a replica's sums at `at` in sums_.
+  auto add_rows = [&](RunningNormalizer& stats, const float* rows, size_t at) {
+    if (!dist) {
+      stats.update(rows, n);
+      return;
+    }
+    step_sums_.clear();
+    stats.append_sums(rows, n, &step_sums_);
+    for (size_t i = 0; i < step_sums_.size(); ++i) sums_[at + i] += step_sums_[i];
+  };
+  auto normalized = [&](const std::vector<float>& raw, nn::Matrix* x) {
+    *x = Eigen::Map<const nn::Matrix>(raw.data(), od, n);
+    if (opt_.normalize_obs)
+      for (uint32_t i = 0; i < n; ++i) obs_stats_.apply(x->col(i).data(), x->col(i).data());
+  };
+
+  std::exception_ptr err;
+  try {
     vec.reset(rollout_seed(dist ? rank_seed(opt_.seed, coll_->rank()) : opt_.seed, k),
               raw_obs_.data());
     if (has_state_ && state_dim_ > 0) {
@@ -90,32 +109,10 @@ void Collector::collect(VecEnv& vec, const ActorCritic& ac, uint64_t k, Rng& rng
       std::fill(episode_return_.begin(), episode_return_.end(), 0.0);
       std::fill(episode_length_.begin(), episode_length_.end(), 0);
     }
-  };
-  if (dist)
-    coll_->agreed((stage + " (its reset)").c_str(), start);
-  else
-    start();
 
-  auto normalized = [&](const std::vector<float>& raw, nn::Matrix* x) {
-    *x = Eigen::Map<const nn::Matrix>(raw.data(), od, n);
-    if (opt_.normalize_obs)
-      for (uint32_t i = 0; i < n; ++i) obs_stats_.apply(x->col(i).data(), x->col(i).data());
-  };
-
-  for (uint32_t t = 0; t < t_max; ++t) {
-    const Eigen::Index c0 = static_cast<Eigen::Index>(t) * n;
-    if (opt_.normalize_obs) {
-      if (dist) {
-        sums_.clear();
-        obs_stats_.append_sums(raw_obs_.data(), n, &sums_);
-        coll_->sum(sums_.data(), sums_.size(), "observation statistics");
-        obs_stats_.add_sums(sums_.data());
-      } else {
-        obs_stats_.update(raw_obs_.data(), n);
-      }
-    }
-    std::exception_ptr err;
-    try {
+    for (uint32_t t = 0; t < t_max; ++t) {
+      const Eigen::Index c0 = static_cast<Eigen::Index>(t) * n;
+      if (opt_.normalize_obs) add_rows(obs_stats_, raw_obs_.data(), 0);
       normalized(raw_obs_, &x_);
       buf->obs.middleCols(c0, n) = x_;
       ac.sample(x_, rng, &a_, &lp_, &v_);
@@ -153,37 +150,36 @@ void Collector::collect(VecEnv& vec, const ActorCritic& ac, uint64_t k, Rng& rng
         running_return_[i] = running_return_[i] * opt_.gamma + rew_[i];
         ret_f_[i] = static_cast<float>(running_return_[i]);
       }
-    } catch (...) {
-      if (!dist) throw;
-      err = std::current_exception();
-    }
-    if (dist) {
-      sums_.clear();
-      if (opt_.normalize_reward) ret_stats_.append_sums(ret_f_.data(), err ? 0 : n, &sums_);
-      coll_->sum_agreed(sums_, err, stage.c_str());
-      if (opt_.normalize_reward) ret_stats_.add_sums(sums_.data());
-    } else if (opt_.normalize_reward) {
-      ret_stats_.update(ret_f_.data(), n);
-    }
-    const double scale = 1.0 / std::sqrt(ret_stats_.variance(0) + ret_stats_.eps());
-    const double rc = opt_.reward_clip;
-    for (uint32_t i = 0; i < n; ++i) {
-      const size_t e = static_cast<size_t>(c0) + i;
-      double r = rew_[i];
-      if (opt_.normalize_reward) r = std::min(rc, std::max(-rc, r * scale));
-      buf->reward[e] = static_cast<float>(r);
-      episode_return_[i] += rew_[i];
-      ++episode_length_[i];
-      if (flags_[i] & (LFD_END_TERMINATED | LFD_END_TRUNCATED)) {
-        episodes->returns.push_back(episode_return_[i]);
-        episodes->lengths.push_back(static_cast<uint32_t>(episode_length_[i]));
-        if (flags_[i] & LFD_END_SUCCESS) ++episodes->successes;
-        episode_return_[i] = 0.0;
-        episode_length_[i] = 0;
-        running_return_[i] = 0.0;
+      if (opt_.normalize_reward) add_rows(ret_stats_, ret_f_.data(), obs_sums);
+      const double scale = 1.0 / std::sqrt(ret_stats_.variance(0) + ret_stats_.eps());
+      const double rc = opt_.reward_clip;
+      for (uint32_t i = 0; i < n; ++i) {
+        const size_t e = static_cast<size_t>(c0) + i;
+        double r = rew_[i];
+        if (opt_.normalize_reward) r = std::min(rc, std::max(-rc, r * scale));
+        buf->reward[e] = static_cast<float>(r);
+        episode_return_[i] += rew_[i];
+        ++episode_length_[i];
+        if (flags_[i] & (LFD_END_TERMINATED | LFD_END_TRUNCATED)) {
+          episodes->returns.push_back(episode_return_[i]);
+          episodes->lengths.push_back(static_cast<uint32_t>(episode_length_[i]));
+          if (flags_[i] & LFD_END_SUCCESS) ++episodes->successes;
+          episode_return_[i] = 0.0;
+          episode_length_[i] = 0;
+          running_return_[i] = 0.0;
+        }
       }
+      raw_obs_.swap(next_obs_);
     }
-    raw_obs_.swap(next_obs_);
+  } catch (...) {
+    if (!dist) throw;
+    err = std::current_exception();
+  }
+  if (dist) {
+    coll_->sum_agreed(sums_, err,
+                      strformat("rollout %llu", static_cast<unsigned long long>(k)).c_str());
+    if (opt_.normalize_obs) obs_stats_.add_sums(sums_.data());
+    if (opt_.normalize_reward) ret_stats_.add_sums(sums_.data() + obs_sums);
   }
   normalized(raw_obs_, &x_);
   ac.value(x_, &v_);

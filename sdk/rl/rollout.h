@@ -86,9 +86,11 @@ class Collector {
                const std::function<void(uint64_t)>& on_step = nullptr);
 
   // Makes the collector one replica's (core/collective.h; null = one
-  // process, not owned): env seeds of its rank (rank_seed), observation and
-  // return statistics merged over the ranks at every step, and every step's
-  // outcome agreed on (a rank that fails makes every rank's collect throw).
+  // process, not owned): env seeds of its rank (rank_seed); a rollout
+  // normalizes with the statistics of its start and, at its end, merges
+  // every rank's observations and returns into them exactly, with every
+  // rank's outcome (a rank that fails makes every rank's collect throw
+  // there). One sum per rollout: the ranks step their envs independently.
   void set_collective(const Collective* c) { coll_ = c; }
   // The statistics of rank 0 on every rank.
   void broadcast_stats();
@@ -118,7 +120,7 @@ class Collector {
   bool has_state_ = false;
   const Collective* coll_ = nullptr;
   // Scratch.
-  std::vector<double> sums_;
+  std::vector<double> sums_, step_sums_;
   std::vector<float> raw_obs_, next_obs_, final_obs_, rew_, ret_f_;
   std::vector<uint32_t> flags_;
   nn::Matrix x_, a_, fx_;
