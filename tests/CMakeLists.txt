@@ -3,6 +3,49 @@ include(GoogleTest)
 
 set(LFD_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
+# ---- The threaded tests: ctest label "threads".
+# The tests written to check lfd under threads: threads of their own calling one handle or
+# many, a vector env or an online learner with num_threads > 1 (host callbacks then run on
+# the pool's workers), a cancel decided on another thread, the policy runtime acting on many
+# threads. The ThreadSanitizer phase (scripts/tsan.sh; the tsan presets build the target
+# lfd_threads_tests below, every binary that holds such a test) runs these alone; `ctest -L
+# threads` runs them in any tree. Per binary, a gtest filter of its threaded tests: a new
+# threaded test goes here (a binary whose filter is empty is not built for TSan).
+# Left out on purpose: the rl and learners unit tests that compare thread counts
+# (RolloutTest.ThreadCountDoesNotChangeTheRollout, the ppo/trpo resume tests with
+# num_threads=2): their binaries would double the TSan build, and capi's Threads.* drive the
+# same rollouts (PPO over a pooled vector env) through the instrumented liblfd.
+set(LFD_THREADS_core "ThreadErrorTest.*")
+set(LFD_THREADS_env "ParallelForTest.*")
+set(LFD_THREADS_capi "Threads.*:VecEnvTest.OneAndTwoThreadsGiveIdenticalTrajectories")
+set(LFD_THREADS_mujoco "MjGuard.ThreadsCatchTheirOwnErrors:MjGuard.AnUnguardedThreads*:\
+MjEnv.TwoThreadsStepWhileOneFails")
+
+# gtest_discover_tests for `target` with `labels`; the tests `threaded` matches (a gtest
+# filter, may be empty) get the label "threads" too. The labels are set by a script of our
+# own that ctest runs after the discovered tests are added: gtest_discover_tests' PROPERTIES
+# reach its generated set_tests_properties as loose words, so LABELS "a;b" there gave the
+# label a alone and a property named b.
+function(lfd_discover_tests target labels threaded)
+  set(script ${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake)
+  if(threaded)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 TEST_FILTER "-${threaded}"
+                         TEST_LIST ${target}_plain)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 TEST_FILTER "${threaded}"
+                         TEST_LIST ${target}_threads)
+  else()
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 TEST_LIST ${target}_plain)
+  endif()
+  file(WRITE ${script}
+    "foreach(t IN LISTS ${target}_plain)\n"
+    "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${labels}\")\n"
+    "endforeach()\n"
+    "foreach(t IN LISTS ${target}_threads)\n"
+    "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${labels};threads\")\n"
+    "endforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
+endfunction()
+
 # Unit tests of the C++ core: one binary per sdk/ folder, tests/unit/<area>/
 # mirroring sdk/<area>/ file for file, linked against that area only.
 foreach(area core nn data env policy rl eval learners)
@@ -14,8 +57,7 @@ foreach(area core nn data env policy rl eval learners)
     target_compile_definitions(lfd_${area}_tests PRIVATE
       LFD_TEST_DATA_DIR="${LFD_TEST_DATA_DIR}" LFD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     target_compile_options(lfd_${area}_tests PRIVATE ${LFD_WARNINGS})
-    gtest_discover_tests(lfd_${area}_tests DISCOVERY_TIMEOUT 120
-                         PROPERTIES LABELS "unit;${area}")
+    lfd_discover_tests(lfd_${area}_tests "unit;${area}" "${LFD_THREADS_${area}}")
   endif()
 endforeach()
 
@@ -34,7 +76,7 @@ if(LFD_CAPI_TEST_SOURCES)
     LFD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   target_compile_options(lfd_capi_tests PRIVATE ${LFD_WARNINGS})
   set_target_properties(lfd_capi_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
-  gtest_discover_tests(lfd_capi_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS capi)
+  lfd_discover_tests(lfd_capi_tests capi "${LFD_THREADS_capi}")
 
   # Fake adapter libraries for the loader tests (capi/adapter_loader_test.cc), in their
   # own directory, reached through LFD_ADAPTER_PATH.
@@ -77,8 +119,7 @@ foreach(adapter mujoco bullet)
       LFD_TEST_DATA_DIR="${LFD_TEST_DATA_DIR}" LFD_LIB_DIR="${CMAKE_BINARY_DIR}/lib")
     target_compile_options(lfd_${adapter}_tests PRIVATE ${LFD_WARNINGS})
     set_target_properties(lfd_${adapter}_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
-    gtest_discover_tests(lfd_${adapter}_tests DISCOVERY_TIMEOUT 120
-                         PROPERTIES LABELS "adapter;${adapter}")
+    lfd_discover_tests(lfd_${adapter}_tests "adapter;${adapter}" "${LFD_THREADS_${adapter}}")
   endif()
 endforeach()
 
@@ -117,4 +158,16 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/abi/CMakeLists.txt)
 endif()
 if(LFD_BUILD_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
+endif()
+
+# Every binary that holds a "threads" test (above; and abi.runtime_acts_as_liblfd): what the
+# tsan build preset builds, so that scripts/tsan.sh runs every threads test there is.
+add_custom_target(lfd_threads_tests)
+foreach(binary core env capi mujoco bullet)
+  if(LFD_THREADS_${binary} AND TARGET lfd_${binary}_tests)
+    add_dependencies(lfd_threads_tests lfd_${binary}_tests)
+  endif()
+endforeach()
+if(TARGET abi_runtime_test)
+  add_dependencies(lfd_threads_tests abi_runtime_test)
 endif()
