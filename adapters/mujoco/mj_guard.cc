@@ -1,5 +1,6 @@
 #include "mj_guard.h"
 
+#include <atomic>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -21,8 +22,15 @@ thread_local int tl_warning_count = 0;
 // Installation state of the process-wide hooks (see mj_guard.h).
 std::mutex g_mutex;
 int g_active = 0;  // guarded calls in progress, all threads
-void (*g_saved_error)(const char*) = nullptr;
-void (*g_saved_warning)(const char*) = nullptr;
+// The host's hooks, written under g_mutex and read by the handlers without
+// it: a thread outside any guarded call (the host's own MuJoCo call) may be
+// in our handler at any moment, also just after the last guarded call on
+// another thread has restored the host's hooks. So they are atomic, and kept
+// (not cleared) when the last guarded call leaves: such a late handler still
+// forwards to the host's handler instead of logging and exiting.
+using Hook = void (*)(const char*);
+std::atomic<Hook> g_saved_error{nullptr};
+std::atomic<Hook> g_saved_warning{nullptr};
 
 void copy_message(char* dst, const char* msg) {
   if (msg == nullptr) msg = "(no message)";
@@ -37,7 +45,7 @@ void on_error(const char* msg) {
     std::longjmp(f->env, 1);
   }
   // Not our thread's call: behave as if the adapter were not there.
-  void (*saved)(const char*) = g_saved_error;
+  const Hook saved = g_saved_error.load(std::memory_order_acquire);
   if (saved != nullptr && saved != on_error) {
     saved(msg);
     return;
@@ -51,7 +59,7 @@ void on_warning(const char* msg) {
     if (tl_warning_count++ == 0) copy_message(tl_warning, msg);
     return;
   }
-  void (*saved)(const char*) = g_saved_warning;
+  const Hook saved = g_saved_warning.load(std::memory_order_acquire);
   if (saved != nullptr && saved != on_warning) {
     saved(msg);
     return;
@@ -65,14 +73,16 @@ void enter(Frame* f) noexcept {
   {
     std::lock_guard<std::mutex> lock(g_mutex);
     if (g_active++ == 0) {
-      g_saved_error = mju_user_error;
-      g_saved_warning = mju_user_warning;
+      g_saved_error.store(mju_user_error, std::memory_order_release);
+      g_saved_warning.store(mju_user_warning, std::memory_order_release);
     } else {
       // Someone replaced the hooks while guarded calls ran (the host, or
       // MuJoCo's compiler on another thread restoring its save): keep the
       // new ones as the host's, unless they are ours.
-      if (mju_user_error != on_error) g_saved_error = mju_user_error;
-      if (mju_user_warning != on_warning) g_saved_warning = mju_user_warning;
+      if (mju_user_error != on_error)
+        g_saved_error.store(mju_user_error, std::memory_order_release);
+      if (mju_user_warning != on_warning)
+        g_saved_warning.store(mju_user_warning, std::memory_order_release);
     }
     mju_user_error = on_error;
     mju_user_warning = on_warning;
@@ -85,10 +95,9 @@ void leave(Frame* f) noexcept {
   tl_top = f->prev;
   std::lock_guard<std::mutex> lock(g_mutex);
   if (--g_active == 0) {
-    mju_user_error = g_saved_error;
-    mju_user_warning = g_saved_warning;
-    g_saved_error = nullptr;
-    g_saved_warning = nullptr;
+    // The saved hooks stay: see g_saved_error.
+    mju_user_error = g_saved_error.load(std::memory_order_relaxed);
+    mju_user_warning = g_saved_warning.load(std::memory_order_relaxed);
   }
 }
 

@@ -26,7 +26,10 @@
 // saved handler if it had one; if it had none, the handler does what MuJoCo
 // itself would have done except waiting on stdin: it logs to MUJOCO_LOG.TXT
 // (mju_writeLog) and exits(1). Unguarded warnings in that window go to the
-// host's saved warning handler, or only to MUJOCO_LOG.TXT.
+// host's saved warning handler, or only to MUJOCO_LOG.TXT. The saved handlers
+// are read atomically and kept after the last guarded call leaves, so a host
+// thread that entered the adapter's handler just before the hooks were
+// restored still reaches the host's own.
 // MuJoCo's model compiler (inside mj_loadXML) swaps the same globals to its
 // own exception-throwing handlers while it compiles; an error raised on
 // another thread during that window would be thrown as a C++ exception

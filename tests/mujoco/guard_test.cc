@@ -112,6 +112,36 @@ TEST(MjGuard, ThreadsCatchTheirOwnErrors) {
   EXPECT_EQ(mju_user_error, nullptr);
 }
 
+// A host thread's own MuJoCo warnings (outside any guarded call) go to the
+// host's handler while guarded calls on another thread install and restore
+// the hooks around it, also in the moment after the last guarded call has
+// restored the host's hook while the host thread is already in the adapter's
+// handler: the saved handler is read atomically and not cleared on leave
+// (it was, and the warning then went to MUJOCO_LOG.TXT instead; for an error,
+// to exit(1)). Under ThreadSanitizer the unsynchronized read was a reported
+// data race.
+std::atomic<int> g_host_warnings{0};
+void counting_host_warning(const char*) { ++g_host_warnings; }
+
+TEST(MjGuard, AnUnguardedThreadsWarningsReachTheHostWhileOthersEnterAndLeave) {
+  g_host_warnings = 0;
+  mju_user_warning = counting_host_warning;
+  constexpr int kWarnings = 3000;
+  std::atomic<bool> host_done{false};
+  std::thread guarded_calls([&] {
+    while (!host_done.load()) guarded("t", [] {});
+  });
+  std::thread host([&] {
+    for (int i = 0; i < kWarnings; ++i) mju_warning("the host's own warning");
+    host_done = true;
+  });
+  host.join();
+  guarded_calls.join();
+  EXPECT_EQ(g_host_warnings.load(), kWarnings);
+  EXPECT_EQ(mju_user_warning, counting_host_warning);  // restored after the last guarded call
+  mju_user_warning = nullptr;
+}
+
 TEST(MjGuard, BrokenXmlIsFormatErrorWithMuJoCoMessage) {
   const std::string path = lfd_mujoco_test::write_temp("<mujoco><worldbody><body><geom "
                                                        "type='nosuchtype'/></body></worldbody>"
