@@ -6,27 +6,50 @@ set(LFD_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 # ---- The threaded tests: ctest label "threads".
 # The tests written to check lfd under threads: threads of their own calling one handle or
 # many, a vector env or an online learner with num_threads > 1 (host callbacks then run on
-# the pool's workers), a cancel decided on another thread, the policy runtime acting on many
-# threads. The ThreadSanitizer phase (scripts/tsan.sh; the tsan presets build the target
-# lfd_threads_tests below, every binary that holds such a test) runs these alone; `ctest -L
-# threads` runs them in any tree. Per binary, a gtest filter of its threaded tests: a new
-# threaded test goes here (a binary whose filter is empty is not built for TSan).
+# the pool's workers), a cancel decided on another thread, MuJoCo's process-wide hooks with
+# guarded calls on several threads, the policy runtime acting on many threads. The
+# ThreadSanitizer phase (scripts/tsan.sh) runs these alone, `ctest -L threads` in any tree.
+#   lfd_threads(<binary> <source> <gtest filter>): the tests of <source>, one of
+#   lfd_<binary>_tests' sources, that <filter> matches are threads tests.
+# In the TSan tree (LFD_TSAN) a binary that holds threads tests is built from the sources
+# listed here alone, and the target lfd_threads_tests (below; what the tsan build preset
+# builds) builds those binaries: a new threaded test is added here and nowhere else.
 # Left out on purpose: the rl and learners unit tests that compare thread counts
 # (RolloutTest.ThreadCountDoesNotChangeTheRollout, the ppo/trpo resume tests with
-# num_threads=2): their binaries would double the TSan build, and capi's Threads.* drive the
-# same rollouts (PPO over a pooled vector env) through the instrumented liblfd.
-set(LFD_THREADS_core "ThreadErrorTest.*")
-set(LFD_THREADS_env "ParallelForTest.*")
-set(LFD_THREADS_capi "Threads.*:VecEnvTest.OneAndTwoThreadsGiveIdenticalTrajectories")
-set(LFD_THREADS_mujoco "MjGuard.ThreadsCatchTheirOwnErrors:MjGuard.AnUnguardedThreads*:\
-MjEnv.TwoThreadsStepWhileOneFails")
+# num_threads=2) and core's ThreadErrorTest (thread-local messages, no shared state): their
+# binaries would double the TSan build, and capi's Threads.* drive the same rollouts (PPO
+# over a pooled vector env) and last-error messages on worker threads through the
+# instrumented liblfd.
+macro(lfd_threads binary source filter)
+  list(APPEND LFD_THREADS_SOURCES_${binary} ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+  list(APPEND LFD_THREADS_FILTER_${binary} "${filter}")
+endmacro()
+lfd_threads(env unit/env/vec_env_test.cc "ParallelForTest.*")
+lfd_threads(capi capi/capi_threads_test.cc "Threads.*")
+lfd_threads(capi capi/bad_input_test.cc "Threads.*")
+lfd_threads(capi capi/capi_vec_env_test.cc
+            "VecEnvTest.OneAndTwoThreadsGiveIdenticalTrajectories:VecEnvTest.AdapterEnvsOnTwo*")
+lfd_threads(mujoco mujoco/guard_test.cc "MjGuard.ThreadsCatchTheirOwnErrors:MjGuard.AnUnguarded*")
+lfd_threads(mujoco mujoco/mj_env_test.cc "MjEnv.TwoThreadsStepWhileOneFails")
 
-# gtest_discover_tests for `target` with `labels`; the tests `threaded` matches (a gtest
-# filter, may be empty) get the label "threads" too. The labels are set by a script of our
+# The sources of lfd_<binary>_tests in this tree: `all`, or in the TSan tree its threaded
+# sources when it has any.
+function(lfd_test_sources binary all out)
+  if(LFD_TSAN AND LFD_THREADS_SOURCES_${binary})
+    set(${out} ${LFD_THREADS_SOURCES_${binary}} PARENT_SCOPE)
+  else()
+    set(${out} ${all} PARENT_SCOPE)
+  endif()
+endfunction()
+
+# gtest_discover_tests for `target` with `labels`; the tests `threaded` matches (a list of
+# gtest filters, may be empty) get the label "threads" too. The labels are set by a script of our
 # own that ctest runs after the discovered tests are added: gtest_discover_tests' PROPERTIES
 # reach its generated set_tests_properties as loose words, so LABELS "a;b" there gave the
 # label a alone and a property named b.
 function(lfd_discover_tests target labels threaded)
+  list(REMOVE_DUPLICATES threaded)
+  string(REPLACE ";" ":" threaded "${threaded}")
   set(script ${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake)
   if(threaded)
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 TEST_FILTER "-${threaded}"
@@ -50,6 +73,7 @@ endfunction()
 # mirroring sdk/<area>/ file for file, linked against that area only.
 foreach(area core nn data env policy rl eval learners)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/*_test.cc)
+  lfd_test_sources(${area} "${srcs}" srcs)
   if(srcs)
     add_executable(lfd_${area}_tests ${srcs})
     target_link_libraries(lfd_${area}_tests PRIVATE lfd_${area} GTest::gtest_main)
@@ -57,7 +81,7 @@ foreach(area core nn data env policy rl eval learners)
     target_compile_definitions(lfd_${area}_tests PRIVATE
       LFD_TEST_DATA_DIR="${LFD_TEST_DATA_DIR}" LFD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     target_compile_options(lfd_${area}_tests PRIVATE ${LFD_WARNINGS})
-    lfd_discover_tests(lfd_${area}_tests "unit;${area}" "${LFD_THREADS_${area}}")
+    lfd_discover_tests(lfd_${area}_tests "unit;${area}" "${LFD_THREADS_FILTER_${area}}")
   endif()
 endforeach()
 
@@ -66,6 +90,7 @@ file(GLOB_RECURSE LFD_CAPI_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/capi/*_test.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/files/*_test.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cc)
+lfd_test_sources(capi "${LFD_CAPI_TEST_SOURCES}" LFD_CAPI_TEST_SOURCES)
 if(LFD_CAPI_TEST_SOURCES)
   add_executable(lfd_capi_tests ${LFD_CAPI_TEST_SOURCES})
   target_link_libraries(lfd_capi_tests PRIVATE lfd GTest::gtest_main Threads::Threads)
@@ -76,7 +101,7 @@ if(LFD_CAPI_TEST_SOURCES)
     LFD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   target_compile_options(lfd_capi_tests PRIVATE ${LFD_WARNINGS})
   set_target_properties(lfd_capi_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
-  lfd_discover_tests(lfd_capi_tests capi "${LFD_THREADS_capi}")
+  lfd_discover_tests(lfd_capi_tests capi "${LFD_THREADS_FILTER_capi}")
 
   # Fake adapter libraries for the loader tests (capi/adapter_loader_test.cc), in their
   # own directory, reached through LFD_ADAPTER_PATH.
@@ -109,6 +134,7 @@ gtest_discover_tests(lfd_oom_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS capi)
 # beside itself in build/lib for the tests that go through lfd_env_create.
 foreach(adapter mujoco bullet)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${adapter}/*_test.cc)
+  lfd_test_sources(${adapter} "${srcs}" srcs)
   if(srcs AND TARGET lfd_${adapter}_impl)
     add_executable(lfd_${adapter}_tests ${srcs})
     target_link_libraries(lfd_${adapter}_tests PRIVATE lfd_${adapter}_impl lfd GTest::gtest_main
@@ -119,7 +145,7 @@ foreach(adapter mujoco bullet)
       LFD_TEST_DATA_DIR="${LFD_TEST_DATA_DIR}" LFD_LIB_DIR="${CMAKE_BINARY_DIR}/lib")
     target_compile_options(lfd_${adapter}_tests PRIVATE ${LFD_WARNINGS})
     set_target_properties(lfd_${adapter}_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
-    lfd_discover_tests(lfd_${adapter}_tests "adapter;${adapter}" "${LFD_THREADS_${adapter}}")
+    lfd_discover_tests(lfd_${adapter}_tests "adapter;${adapter}" "${LFD_THREADS_FILTER_${adapter}}")
   endif()
 endforeach()
 
@@ -163,11 +189,17 @@ endif()
 # Every binary that holds a "threads" test (above; and abi.runtime_acts_as_liblfd): what the
 # tsan build preset builds, so that scripts/tsan.sh runs every threads test there is.
 add_custom_target(lfd_threads_tests)
-foreach(binary core env capi mujoco bullet)
-  if(LFD_THREADS_${binary} AND TARGET lfd_${binary}_tests)
+foreach(binary core nn data env policy rl eval learners capi mujoco bullet)
+  if(LFD_THREADS_SOURCES_${binary} AND TARGET lfd_${binary}_tests)
     add_dependencies(lfd_threads_tests lfd_${binary}_tests)
   endif()
 endforeach()
 if(TARGET abi_runtime_test)
   add_dependencies(lfd_threads_tests abi_runtime_test)
 endif()
+# VecEnvTest.AdapterEnvsOnTwo* loads both adapters through liblfd.
+foreach(adapter lfd_mujoco lfd_bullet)
+  if(TARGET ${adapter})
+    add_dependencies(lfd_threads_tests ${adapter})
+  endif()
+endforeach()

@@ -72,10 +72,12 @@ lfd_abi_test(abi.runtime_exports ${LFD_PYTHON3} ${LFD_ABI_DIR}/check_exports.py 
 # ---- The same policies act bit for bit alike through liblfd and liblfd_runtime.
 add_executable(abi_runtime_test runtime_test.c)
 target_include_directories(abi_runtime_test PRIVATE ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(abi_runtime_test PRIVATE ${CMAKE_DL_LIBS} m)
+target_link_libraries(abi_runtime_test PRIVATE ${CMAKE_DL_LIBS} m Threads::Threads)
 add_dependencies(abi_runtime_test lfd lfd_runtime)
 lfd_abi_test(abi.runtime_acts_as_liblfd abi_runtime_test $<TARGET_FILE:lfd>
   $<TARGET_FILE:lfd_runtime>)
+# It also acts on one runtime policy from several threads: a threads test too.
+set_tests_properties(abi.runtime_acts_as_liblfd PROPERTIES LABELS "abi;threads")
 
 # ---- abidiff against the released baselines (1.0, 1.1) and the current one:
 # additions only (new functions, members appended to versioned structs).

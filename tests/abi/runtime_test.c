@@ -4,10 +4,15 @@
  * actions come from the vins_shoot procedure); the runtime loads their bytes
  * and must give bit-identical actions, one at a time and in batches, the same
  * info and metadata, refuse a corrupt file with LFD_E_FORMAT, and have
- * nothing but its policy calls.
+ * nothing but its policy calls. Four threads then act on one runtime policy
+ * at once (the header's promise for lfd_policy_act) while a fifth loads and
+ * destroys other copies of it: every action stays bit-identical (ctest label
+ * "threads": the ThreadSanitizer phase runs this against instrumented
+ * libraries).
  *   runtime_test LIBLFD LIBLFD_RUNTIME */
 #include <dlfcn.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -91,6 +96,71 @@ static unsigned char* train(const lfd_api* api, const lfd_dataset* ds, const cha
   return bytes;
 }
 
+/* ---- Many threads on one runtime policy. */
+enum { kActors = 4, kRounds = 20, kLoads = 40 };
+
+typedef struct {
+  const runtime_api* rt;
+  const lfd_policy* policy;
+  const float* obs;      /* n observations of obs_dim */
+  const float* expected; /* liblfd's actions for them */
+  const unsigned char* bytes;
+  size_t size;
+  uint32_t n, obs_dim, act_dim;
+  int errors;            /* written by this thread only, read after join */
+} actor_job;
+
+static void* actor(void* arg) {
+  actor_job* j = (actor_job*)arg;
+  float act[8];
+  uint32_t round, i;
+  for (round = 0; round < kRounds; ++round)
+    for (i = 0; i < j->n; ++i) {
+      if (j->rt->act(j->policy, j->obs + i * j->obs_dim, act) != LFD_OK ||
+          memcmp(act, j->expected + i * j->act_dim, sizeof(float) * j->act_dim) != 0)
+        ++j->errors;
+    }
+  return NULL;
+}
+
+static void* loader(void* arg) {
+  actor_job* j = (actor_job*)arg;
+  float act[8];
+  int k;
+  for (k = 0; k < kLoads; ++k) {
+    lfd_policy* p = NULL;
+    if (j->rt->load_memory(j->bytes, j->size, &p) != LFD_OK ||
+        j->rt->act(p, j->obs, act) != LFD_OK ||
+        memcmp(act, j->expected, sizeof(float) * j->act_dim) != 0 || j->rt->destroy(p) != LFD_OK)
+      ++j->errors;
+  }
+  return NULL;
+}
+
+static void act_on_threads(const runtime_api* rt, const lfd_policy* policy, const float* obs,
+                           const float* expected, uint32_t n, uint32_t obs_dim, uint32_t act_dim,
+                           const unsigned char* bytes, size_t size, const char* algorithm) {
+  pthread_t threads[kActors + 1];
+  actor_job jobs[kActors + 1];
+  int t, started = 0, errors = 0;
+  char what[128];
+  for (t = 0; t <= kActors; ++t) {
+    actor_job j = {rt, policy, obs, expected, bytes, size, n, obs_dim, act_dim, 0};
+    jobs[t] = j;
+  }
+  for (t = 0; t <= kActors; ++t)
+    if (pthread_create(&threads[t], NULL, t < kActors ? actor : loader, &jobs[t]) == 0) ++started;
+  for (t = 0; t < started; ++t) {
+    pthread_join(threads[t], NULL);
+    errors += jobs[t].errors;
+  }
+  snprintf(what, sizeof what, "%s: %d threads act bit-identically on one runtime policy",
+           algorithm, kActors);
+  CHECK(started == kActors + 1 && errors == 0, what);
+  printf("ok: %s: %d threads x %u actions on one policy, %d loads beside them: %d errors\n",
+         algorithm, kActors, kRounds * n, kLoads, errors);
+}
+
 static void compare(const lfd_api* api, const runtime_api* rt, const char* algorithm,
                     const char* config, const lfd_dataset* ds, lfd_env* env) {
   enum { N = 64 };
@@ -135,6 +205,7 @@ static void compare(const lfd_api* api, const runtime_api* rt, const char* algor
   snprintf(what, sizeof what, "%s: bit-identical batch actions", algorithm);
   CHECK(memcmp(batch_full, batch_rt, sizeof(float) * N * ei.act_dim) == 0, what);
   for (k = 0; k < N * ei.act_dim; ++k) CHECK(isfinite(act_rt[k]), "finite actions");
+  act_on_threads(rt, small, obs, act_full, N, ei.obs_dim, ei.act_dim, bytes, size, algorithm);
 
   CHECK(api->policy_info(full, &a) == LFD_OK && rt->info(small, &b) == LFD_OK, "info");
   CHECK(memcmp(&a, &b, sizeof a) == 0, "the same info");
