@@ -14,13 +14,20 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
 
 "$root/scripts/bootstrap.sh"
+# GCC 12's TSan runtime cannot map its shadow memory when the kernel randomizes mmap with
+# more than 28 bits (FATAL: ThreadSanitizer: unexpected memory mapping); the build runs the
+# test binaries too (test discovery), so both run without address randomization there.
+no_aslr=()
+if [[ $(cat /proc/sys/vm/mmap_rnd_bits 2>/dev/null || echo 0) -gt 28 ]]; then
+  no_aslr=(setarch "$(uname -m)" -R)
+fi
 start=$SECONDS
 cmake --preset tsan > /dev/null
 configured=$SECONDS
-cmake --build --preset tsan
+"${no_aslr[@]}" cmake --build --preset tsan
 built=$SECONDS
 status=0
-ctest --preset tsan --output-on-failure "$@" || status=$?
+"${no_aslr[@]}" ctest --preset tsan --output-on-failure "$@" || status=$?
 echo "tsan.sh: configure $((configured - start)) s, build $((built - configured)) s," \
   "tests $((SECONDS - built)) s"
 exit "$status"
