@@ -304,6 +304,8 @@ TEST(Threads, ADestroyedPolicyStaysDestroyedForOtherThreadsWhileItsSlotIsReused)
         if (s == LFD_OK) {
           if (stale > 0) ++revived;  // acted on whatever took the slot
           if (++ok == kWarmCalls) ++warm;
+        } else if (s == LFD_E_BUSY && stale == 0) {
+          // A call that meets the destroy in progress is refused as busy.
         } else if (s == LFD_E_INVALID_HANDLE) {
           if (ok < kWarmCalls) ++warm;  // destroyed before this thread warmed up
           ok = kWarmCalls + 1;
