@@ -1,5 +1,6 @@
 // The C API under threads (ctest label "threads": the ThreadSanitizer phase,
 // scripts/tsan.sh, runs these against an instrumented liblfd):
+// - batches acted on one policy from several threads;
 // - host env copies stepped by the pool's workers, their callbacks calling
 //   lfd on other handles from there, and the policy not depending on the
 //   thread count;
@@ -205,6 +206,34 @@ TEST(Threads, HostEnvCopiesRunOnPoolWorkersCallLfdAndGiveTheSamePolicy) {
   EXPECT_EQ(std::memcmp(one.actions.data(), two.actions.data(), 16 * sizeof(float)), 0)
       << "the policy depends on the thread count";
   lfd_policy_destroy(acting);
+  lfd_dataset_destroy(ds);
+}
+
+// ---- Batches on many threads -------------------------------------------------
+
+TEST(Threads, ManyThreadsActInBatchesOnOnePolicyAsOneThreadDoes) {
+  // 32 observations: the batched path (per-thread matrices), not one act per row.
+  lfd_dataset* ds = point_reach_demos(3);
+  lfd_policy* policy = train_bc(ds, 20, "hidden=16,16");
+  ASSERT_NE(policy, nullptr);
+  constexpr uint32_t kN = 32;
+  std::vector<float> obs(kN * 6), expected(kN * 2);
+  for (uint32_t i = 0; i < obs.size(); ++i) obs[i] = 0.01f * static_cast<float>(i % 97) - 0.4f;
+  ASSERT_LFD_OK(lfd_policy_act_batch(policy, kN, obs.data(), expected.data()));
+  std::atomic<int> errors{0}, mismatches{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&] {
+      std::vector<float> act(kN * 2);
+      for (int round = 0; round < 200; ++round) {
+        if (lfd_policy_act_batch(policy, kN, obs.data(), act.data()) != LFD_OK) ++errors;
+        if (act != expected) ++mismatches;
+      }
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(errors.load(), 0);
+  EXPECT_EQ(mismatches.load(), 0);
+  lfd_policy_destroy(policy);
   lfd_dataset_destroy(ds);
 }
 
