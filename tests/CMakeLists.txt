@@ -14,12 +14,14 @@ set(LFD_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 # In the TSan tree (LFD_TSAN) a binary that holds threads tests is built from the sources
 # listed here alone, and the target lfd_threads_tests (below; what the tsan build preset
 # builds) builds those binaries: a new threaded test is added here and nowhere else.
-# Left out on purpose: the rl and learners unit tests that compare thread counts
-# (RolloutTest.ThreadCountDoesNotChangeTheRollout, the ppo/trpo resume tests with
-# num_threads=2) and core's ThreadErrorTest (thread-local messages, no shared state): their
-# binaries would double the TSan build, and capi's Threads.* drive the same rollouts (PPO
-# over a pooled vector env) and last-error messages on worker threads through the
-# instrumented liblfd.
+# Left out on purpose, to keep the TSan build small: the rl and learners unit tests that
+# compare thread counts (RolloutTest.ThreadCountDoesNotChangeTheRollout, the ppo/trpo resume
+# tests with num_threads=2) and core's ThreadErrorTest (thread-local messages, no shared
+# state), whose binaries would double the build, while capi's Threads.* drive the same
+# rollouts (PPO over a pooled vector env) and last-error messages on worker threads through
+# the instrumented liblfd; and VecEnvTest.BulletCartpoleOnTwoThreads*, which would add the
+# Bullet adapter to the build for code without shared state (the adapters' common glue runs
+# instrumented in the MuJoCo one).
 macro(lfd_threads binary source filter)
   list(APPEND LFD_THREADS_SOURCES_${binary} ${CMAKE_CURRENT_SOURCE_DIR}/${source})
   list(APPEND LFD_THREADS_FILTER_${binary} "${filter}")
@@ -28,7 +30,7 @@ lfd_threads(env unit/env/vec_env_test.cc "ParallelForTest.*")
 lfd_threads(capi capi/capi_threads_test.cc "Threads.*")
 lfd_threads(capi capi/bad_input_test.cc "Threads.*")
 lfd_threads(capi capi/capi_vec_env_test.cc
-            "VecEnvTest.OneAndTwoThreadsGiveIdenticalTrajectories:VecEnvTest.AdapterEnvsOnTwo*")
+            "VecEnvTest.OneAndTwoThreadsGiveIdenticalTrajectories:VecEnvTest.Mujoco*OnTwoThreads*")
 lfd_threads(mujoco mujoco/guard_test.cc "MjGuard.ThreadsCatchTheirOwnErrors:MjGuard.AnUnguarded*")
 lfd_threads(mujoco mujoco/mj_env_test.cc "MjEnv.TwoThreadsStepWhileOneFails")
 
@@ -197,9 +199,7 @@ endforeach()
 if(TARGET abi_runtime_test)
   add_dependencies(lfd_threads_tests abi_runtime_test)
 endif()
-# VecEnvTest.AdapterEnvsOnTwo* loads both adapters through liblfd.
-foreach(adapter lfd_mujoco lfd_bullet)
-  if(TARGET ${adapter})
-    add_dependencies(lfd_threads_tests ${adapter})
-  endif()
-endforeach()
+# VecEnvTest.MujocoHopperOnTwoThreads* loads the MuJoCo adapter through liblfd.
+if(TARGET lfd_mujoco)
+  add_dependencies(lfd_threads_tests lfd_mujoco)
+endif()

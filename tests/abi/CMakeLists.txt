@@ -76,8 +76,9 @@ target_link_libraries(abi_runtime_test PRIVATE ${CMAKE_DL_LIBS} m Threads::Threa
 add_dependencies(abi_runtime_test lfd lfd_runtime)
 lfd_abi_test(abi.runtime_acts_as_liblfd abi_runtime_test $<TARGET_FILE:lfd>
   $<TARGET_FILE:lfd_runtime>)
-# It also acts on one runtime policy from several threads: a threads test too.
-set_tests_properties(abi.runtime_acts_as_liblfd PROPERTIES LABELS "abi;threads")
+# It also acts on one runtime policy from several threads: a threads test too, and the
+# longest of them under TSan (it trains through liblfd), so it starts first (COST).
+set_tests_properties(abi.runtime_acts_as_liblfd PROPERTIES LABELS "abi;threads" COST 1000)
 
 # ---- abidiff against the released baselines (1.0, 1.1) and the current one:
 # additions only (new functions, members appended to versioned structs).

@@ -63,19 +63,25 @@ TEST(VecEnvTest, OneAndTwoThreadsGiveIdenticalTrajectories) {
 // from beside liblfd): their steps run on the pool's workers, each env on
 // whichever thread claims it, and give what one thread gives. Hopper falls
 // and cartpole's pole drops within 200 random steps, so auto-reset runs too.
-TEST(VecEnvTest, AdapterEnvsOnTwoThreadsGiveTheTrajectoriesOfOne) {
-  for (const char* spec : {"mujoco:hopper", "bullet:cartpole"}) {
-    const Trace a = run(spec, 4, 1, 200);
-    const Trace b = run(spec, 4, 2, 200);
-    ASSERT_FALSE(a.obs.empty()) << spec;
-    EXPECT_EQ(a.obs, b.obs) << spec;
-    EXPECT_EQ(a.reward, b.reward) << spec;
-    EXPECT_EQ(a.flags, b.flags) << spec;
-    EXPECT_EQ(a.final_obs, b.final_obs) << spec;
-    uint32_t ends = 0;
-    for (uint32_t f : a.flags) ends += (f & (LFD_END_TERMINATED | LFD_END_TRUNCATED)) ? 1 : 0;
-    EXPECT_GT(ends, 0u) << spec << ": no episode ended; auto-reset untested";
-  }
+void expect_two_threads_step_as_one(const char* spec) {
+  const Trace a = run(spec, 4, 1, 200);
+  const Trace b = run(spec, 4, 2, 200);
+  ASSERT_FALSE(a.obs.empty()) << spec;
+  EXPECT_EQ(a.obs, b.obs) << spec;
+  EXPECT_EQ(a.reward, b.reward) << spec;
+  EXPECT_EQ(a.flags, b.flags) << spec;
+  EXPECT_EQ(a.final_obs, b.final_obs) << spec;
+  uint32_t ends = 0;
+  for (uint32_t f : a.flags) ends += (f & (LFD_END_TERMINATED | LFD_END_TRUNCATED)) ? 1 : 0;
+  EXPECT_GT(ends, 0u) << spec << ": no episode ended; auto-reset untested";
+}
+
+TEST(VecEnvTest, MujocoHopperOnTwoThreadsGivesTheTrajectoriesOfOne) {
+  expect_two_threads_step_as_one("mujoco:hopper");
+}
+
+TEST(VecEnvTest, BulletCartpoleOnTwoThreadsGivesTheTrajectoriesOfOne) {
+  expect_two_threads_step_as_one("bullet:cartpole");
 }
 
 TEST(VecEnvTest, EnvsGetDistinctSeedsAndAutoResetStartsANewEpisode) {
