@@ -29,6 +29,8 @@ endmacro()
 lfd_threads(env unit/env/vec_env_test.cc "ParallelForTest.*")
 lfd_threads(capi capi/capi_threads_test.cc "Threads.*")
 lfd_threads(capi capi/bad_input_test.cc "Threads.*")
+# Replicas of a data-parallel job as threads of one process (tests/mpi/thread_collective.h).
+lfd_threads(capi capi/api_collective_test.cc "Collective.*")
 lfd_threads(capi capi/capi_vec_env_test.cc
             "VecEnvTest.OneAndTwoThreadsGiveIdenticalTrajectories:VecEnvTest.Mujoco*OnTwoThreads*")
 lfd_threads(mujoco mujoco/guard_test.cc "MjGuard.ThreadsCatchTheirOwnErrors:MjGuard.AnUnguarded*")
