@@ -73,6 +73,19 @@ void Collective::sum(double*, size_t, const char*) const {}
 void Collective::broadcast(void*, size_t, uint32_t, const char*) const {}
 void Collective::barrier(const char*) const {}
 
+void Collective::mean(float* values, size_t n, double* scalars, size_t ns,
+                      const char* what) const {
+  // Local, not a member: nothing of the collective is live across the host's
+  // callbacks (sum may reach a host that calls back into lfd).
+  std::vector<double> red(ns + n);
+  for (size_t i = 0; i < ns; ++i) red[i] = scalars[i];
+  for (size_t i = 0; i < n; ++i) red[ns + i] = values[i];
+  sum(red.data(), red.size(), what);
+  const double inv = 1.0 / size();
+  for (size_t i = 0; i < ns; ++i) scalars[i] = red[i] * inv;
+  for (size_t i = 0; i < n; ++i) values[i] = static_cast<float>(red[ns + i] * inv);
+}
+
 void Collective::sum_agreed(std::vector<double>& values, std::exception_ptr local,
                             const char* stage) const {
   sum_agreed_impl(*this, values, local, stage);

@@ -33,6 +33,9 @@ class Collective {
   // bytes[0..n) of rank `root` onto every rank.
   virtual void broadcast(void* bytes, size_t n, uint32_t root, const char* what) const;
   virtual void barrier(const char* what) const;
+  // In place, the mean over the ranks of scalars[0..ns) and values[0..n)
+  // (floats, summed as doubles): one sum for both, then 1 / size().
+  void mean(float* values, size_t n, double* scalars, size_t ns, const char* what) const;
 
   // Sums values over the ranks together with each rank's outcome `local`
   // (null: it succeeded) of the work before. When any rank failed, every

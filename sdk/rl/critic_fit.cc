@@ -68,22 +68,15 @@ CriticFitStats fit_critic(nn::Mlp& vf, const nn::Matrix& obs, const nn::RowVecto
   // The loss (and gradient, and MSE) of this rank's batch, or their mean
   // over the ranks.
   const bool dist = coll != nullptr && coll->distributed();
-  std::vector<double> red;
   const auto loss_of = [&](const nn::Matrix& x, const nn::RowVector& t, nn::Vector* g,
                            double* mse) {
     double l = critic_loss(vf, x, t, o.l2, g, mse);
     if (!dist) return l;
-    const size_t n = g ? static_cast<size_t>(g->size()) : 0;
-    red.assign(n + 2, 0.0);
-    red[0] = l;
-    red[1] = mse ? *mse : 0.0;
-    for (size_t i = 0; i < n; ++i) red[2 + i] = (*g)[static_cast<Eigen::Index>(i)];
-    coll->sum(red.data(), red.size(), "critic loss and gradient");
-    const double inv = 1.0 / coll->size();
-    for (size_t i = 0; i < n; ++i)
-      (*g)[static_cast<Eigen::Index>(i)] = static_cast<float>(red[2 + i] * inv);
-    if (mse) *mse = red[1] * inv;
-    return red[0] * inv;
+    double s[2] = {l, mse ? *mse : 0.0};
+    coll->mean(g ? g->data() : nullptr, g ? static_cast<size_t>(g->size()) : 0, s, 2,
+               "critic loss and gradient");
+    if (mse) *mse = s[1];
+    return s[0];
   };
   if (o.method == CriticMethod::kLbfgs && (o.lbfgs_iters < 1 || o.lbfgs_history < 1))
     fail(LFD_E_INVALID_ARGUMENT, "critic fit: lbfgs_iters (%d) and lbfgs_history (%d) must be "

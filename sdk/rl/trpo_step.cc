@@ -95,18 +95,9 @@ TrpoStepStats trpo_step(const PolicyRef& policy, const SurrogateBatch& batch,
   check_options(o);
   check_policy(policy, "trpo step");
   const bool dist = coll != nullptr && coll->distributed();
-  const double inv = dist ? 1.0 / coll->size() : 1.0;
-  std::vector<double> red;
   // The mean over the ranks of a vector and some scalars, in place.
   const auto mean = [&](nn::Vector* v, double* s, size_t ns, const char* what) {
-    const size_t n = v ? static_cast<size_t>(v->size()) : 0;
-    red.resize(n + ns);
-    for (size_t i = 0; i < ns; ++i) red[i] = s[i];
-    for (size_t i = 0; i < n; ++i) red[ns + i] = (*v)[static_cast<Eigen::Index>(i)];
-    coll->sum(red.data(), red.size(), what);
-    for (size_t i = 0; i < ns; ++i) s[i] = red[i] * inv;
-    for (size_t i = 0; i < n; ++i)
-      (*v)[static_cast<Eigen::Index>(i)] = static_cast<float>(red[ns + i] * inv);
+    coll->mean(v ? v->data() : nullptr, v ? static_cast<size_t>(v->size()) : 0, s, ns, what);
   };
   TrustRegionProblem p;
   p.theta0 = policy_get_params(policy);

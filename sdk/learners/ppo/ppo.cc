@@ -65,16 +65,15 @@ TrainReport PpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress
     if (coll_->distributed()) {
       // The losses reported: the mean over the ranks.
       rl::PpoStats& st = last_stats_;
-      std::vector<double> v = {st.policy_loss, st.value_loss, st.entropy,
-                               st.approx_kl,   st.clip_fraction, st.kl_ref};
-      coll_->sum(v.data(), v.size(), "ppo statistics");
-      const double inv = 1.0 / coll_->size();
-      st.policy_loss = v[0] * inv;
-      st.value_loss = v[1] * inv;
-      st.entropy = v[2] * inv;
-      st.approx_kl = v[3] * inv;
-      st.clip_fraction = v[4] * inv;
-      st.kl_ref = v[5] * inv;
+      double v[6] = {st.policy_loss, st.value_loss, st.entropy,
+                     st.approx_kl,   st.clip_fraction, st.kl_ref};
+      coll_->mean(nullptr, 0, v, 6, "ppo statistics");
+      st.policy_loss = v[0];
+      st.value_loss = v[1];
+      st.entropy = v[2];
+      st.approx_kl = v[3];
+      st.clip_fraction = v[4];
+      st.kl_ref = v[5];
     }
   } catch (...) {
     collector_ = col_before;
