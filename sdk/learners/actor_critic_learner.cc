@@ -12,14 +12,17 @@
 namespace lfd {
 
 void ActorCriticLearner::summarize_episodes(const rl::RolloutEpisodes& eps, double* last_return,
-                                            CurveRow* row) {
-  if (eps.returns.empty()) return;
+                                            CurveRow* row, const Collective* coll) {
   double sum = 0;
   for (double r : eps.returns) sum += r;
-  const double n = static_cast<double>(eps.returns.size());
-  *last_return = sum / n;
+  // Returns, episodes, successes.
+  double v[3] = {sum, static_cast<double>(eps.returns.size()),
+                 static_cast<double>(eps.successes)};
+  if (coll != nullptr && coll->distributed()) coll->sum(v, 3, "episode statistics");
+  if (v[1] == 0) return;
+  *last_return = v[0] / v[1];
   row->train_return = *last_return;
-  row->train_success = static_cast<double>(eps.successes) / n;
+  row->train_success = v[2] / v[1];
 }
 
 void ActorCriticLearner::read_shared_config(ConfigReader& r, bool normalize_reward_default,
@@ -38,22 +41,6 @@ void ActorCriticLearner::read_shared_config(ConfigReader& r, bool normalize_rewa
 
 void ActorCriticLearner::on_replica_set() {
   rng_.seed_with(rank_seed(set_.seed ^ rng_salt_, replica_rank_));
-}
-
-void ActorCriticLearner::summarize_rollout(const rl::RolloutEpisodes& eps, CurveRow* row) {
-  if (!coll_->distributed()) {
-    summarize_episodes(eps, &last_return_, row);
-    return;
-  }
-  double sum = 0;
-  for (double r : eps.returns) sum += r;
-  std::vector<double> v = {sum, static_cast<double>(eps.returns.size()),
-                           static_cast<double>(eps.successes)};
-  coll_->sum(v.data(), v.size(), "episode statistics");
-  if (v[1] == 0) return;
-  last_return_ = v[0] / v[1];
-  row->train_return = last_return_;
-  row->train_success = v[2] / v[1];
 }
 
 void ActorCriticLearner::set_env(Env* env) {

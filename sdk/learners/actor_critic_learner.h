@@ -53,9 +53,10 @@ class ActorCriticLearner : public Learner {
 
   // The episodes a rollout ended: their mean raw return into *last_return
   // (unchanged when none ended) and the curve row's train_return /
-  // train_success (NaN when none).
+  // train_success (NaN when none). With a distributed `coll`, over the
+  // episodes of every rank's rollout.
   static void summarize_episodes(const rl::RolloutEpisodes& eps, double* last_return,
-                                 CurveRow* row);
+                                 CurveRow* row, const Collective* coll = nullptr);
 
  protected:
   // owner: "learner 'NAME'" for messages (a string literal).
@@ -70,9 +71,6 @@ class ActorCriticLearner : public Learner {
                           const BcInitOptions* bc_defaults = nullptr);
   // A fresh replica's own action-sampling and minibatch streams.
   void on_replica_set() override;
-  // The episodes of this iteration's rollout over every rank (one process:
-  // summarize_episodes).
-  void summarize_rollout(const rl::RolloutEpisodes& eps, CurveRow* row);
   // Builds once what the learner needs from env_ (before binding envs).
   virtual void prepare() = 0;
   // The first time: shape_, ac_ and collector_ from env_, then, with

@@ -87,7 +87,7 @@ TrainReport PpoLearner::iterate(uint64_t budget_left, ProgressReporter& progress
   ++iteration_;
   CurveRow row;
   row.steps = steps_;
-  summarize_rollout(eps, &row);
+  summarize_episodes(eps, &last_return_, &row, coll_.get());
   row.values = {last_stats_.policy_loss, last_stats_.value_loss, last_stats_.entropy,
                 last_stats_.approx_kl,   last_stats_.clip_fraction, last_stats_.kl_ref, lr};
   const double loss = last_stats_.policy_loss + ppo_.vf_coef * last_stats_.value_loss;

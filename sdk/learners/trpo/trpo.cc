@@ -136,7 +136,7 @@ TrainReport TrpoLearner::iterate(uint64_t budget_left, ProgressReporter& progres
   ++iteration_;
   CurveRow row;
   row.steps = steps_;
-  summarize_rollout(eps, &row);
+  summarize_episodes(eps, &last_return_, &row, coll_.get());
   row.values = {stats.step.improvement, stats.step.expected_improvement, stats.step.kl,
                 stats.step.step_fraction, stats.critic.mse_after, stats.entropy};
   const std::vector<double> extra = extra_curve_values();
