@@ -25,14 +25,16 @@ void RunningNormalizer::update(const float* rows, uint64_t n) {
       const double dx = rows[r * d + i] - bmean[i];
       bm2[i] += dx * dx;
     }
-  const double na = count_, nb = static_cast<double>(n), nt = na + nb;
-  for (uint32_t i = 0; i < d; ++i) {
-    const double delta = bmean[i] - mean_[i];
-    mean_[i] += delta * nb / nt;
-    m2_[i] += bm2[i] + delta * delta * na * nb / nt;
-  }
-  count_ = nt;
+  const double nb = static_cast<double>(n);
+  for (uint32_t i = 0; i < d; ++i) combine(i, nb, bmean[i] - mean_[i], bm2[i]);
+  count_ += nb;
   refresh();
+}
+
+void RunningNormalizer::combine(uint32_t i, double nb, double delta, double bm2) {
+  const double na = count_, nt = na + nb;
+  mean_[i] += delta * nb / nt;
+  m2_[i] += bm2 + delta * delta * na * nb / nt;
 }
 
 void RunningNormalizer::append_sums(const float* rows, uint64_t n,
@@ -54,14 +56,11 @@ void RunningNormalizer::add_sums(const double* s) {
   const double nb = s[0];
   if (!(nb > 0.0)) return;
   const uint32_t d = dim();
-  const double na = count_, nt = na + nb;
   for (uint32_t i = 0; i < d; ++i) {
     const double delta = s[1 + i] / nb;  // batch mean - mean
-    const double bm2 = std::max(0.0, s[1 + d + i] - s[1 + i] * delta);
-    mean_[i] += delta * nb / nt;
-    m2_[i] += bm2 + delta * delta * na * nb / nt;
+    combine(i, nb, delta, std::max(0.0, s[1 + d + i] - s[1 + i] * delta));
   }
-  count_ = nt;
+  count_ += nb;
   refresh();
 }
 

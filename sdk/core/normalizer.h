@@ -50,6 +50,11 @@ class RunningNormalizer {
   const std::vector<float>& scale() const { return scale_; }
 
  private:
+  // Chan's parallel combination for component i of a batch of nb samples
+  // whose mean is mean_[i] + delta and whose squared deviations from it sum
+  // to bm2 (count_ still the count before the batch).
+  void combine(uint32_t i, double nb, double delta, double bm2);
+
   double count_ = 0.0;
   double clip_ = 10.0, eps_ = 1e-8;
   std::vector<double> mean_, m2_;
